@@ -1,0 +1,74 @@
+"""Fixed ghost particles (NUMERICS 8, Adami et al. 2012 with Shepard extrapolation).
+
+Walls are layers of ghost particles. Each wall body moves rigidly with its prescribed
+displacement d(t); ghosts take the body's velocity (used in the continuity equation: free slip)
+and their pressure is extrapolated from the fluid with the body-acceleration correction.
+"""
+
+import numpy as np
+import taichi as ti
+
+from . import kernel as K
+from .neighbours import CellGrid
+from .particles import FLUID, MAX_BODIES, WALL, Particles
+
+
+@ti.data_oriented
+class GhostBoundary:
+    def __init__(self, particles: Particles, grid: CellGrid, motions: list, params):
+        if len(motions) > MAX_BODIES:
+            raise ValueError(f"at most {MAX_BODIES} wall bodies")
+        self.ps, self.grid, self.motions, self.prm = particles, grid, motions, params
+        self.moving = any(not m.is_fixed for m in motions)
+
+    def set_time(self, t: float) -> None:
+        """Place every body at time t: displacement, velocity and acceleration per body."""
+        if not self.motions:
+            return
+        dim = self.ps.dim
+        disp = np.zeros((MAX_BODIES, dim))
+        vel = np.zeros((MAX_BODIES, dim))
+        acc = np.zeros((MAX_BODIES, dim))
+        for b, m in enumerate(self.motions):
+            disp[b], vel[b], acc[b] = m.state(t)
+        self.ps.body_disp.from_numpy(disp)
+        self.ps.body_vel.from_numpy(vel.astype(self.ps.np_real))
+        self.ps.body_acc.from_numpy(acc.astype(self.ps.np_real))
+        self._move_ghosts()
+
+    @ti.kernel
+    def _move_ghosts(self):
+        for i in range(self.ps.n[None]):
+            if self.ps.kind[i] == WALL:
+                b = self.ps.body[i]
+                self.ps.pos[i] = self.ps.pos_init[i] + self.ps.body_disp[b]
+                self.ps.vel[i] = self.ps.body_vel[b]
+
+    @ti.kernel
+    def extrapolate_pressure(self):
+        """p_w = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf] / sum_f W_wf  (NUMERICS 8)."""
+        h, a_d, g = self.prm.h[None], self.prm.a_d[None], self.prm.gravity[None]
+        two_h2 = 4.0 * h * h
+        for w in range(self.ps.n[None]):
+            if self.ps.kind[w] == WALL:
+                xw = self.ps.pos[w]
+                cw = self.grid.cell_coords(xw)
+                sw = 0.0
+                sp = 0.0
+                srho = ti.Vector.zero(self.ps.real, self.ps.dim)
+                for r in ti.static(range(self.grid.n_rows)):
+                    lo, hi = self.grid.row_span(cw, r)
+                    for k in range(lo, hi):
+                        f = self.grid.ids[k]
+                        if self.ps.kind[f] == FLUID:
+                            r_wf = ti.cast(xw - self.ps.pos[f], self.ps.real)
+                            d2 = r_wf.dot(r_wf)
+                            if d2 < two_h2:
+                                wgt = K.w(ti.sqrt(d2), h, a_d)
+                                sw += wgt
+                                sp += self.ps.p[f] * wgt
+                                srho += self.ps.rho[f] * r_wf * wgt
+                pw = 0.0
+                if sw > 0.0:
+                    pw = (sp + (g - self.ps.body_acc[self.ps.body[w]]).dot(srho)) / sw
+                self.ps.p[w] = pw

@@ -1,0 +1,67 @@
+"""Classical four-stage Runge-Kutta on (rho, u, r*) (NUMERICS 7) and the time-step rule (eq. 10).
+
+  k1 = f(y0), k2 = f(y0 + dt/2 k1), k3 = f(y0 + dt/2 k2), k4 = f(y0 + dt k3)
+  y1 = y0 + dt/6 (k1 + 2 k2 + 2 k3 + k4)
+"""
+
+import math
+
+import taichi as ti
+
+from .particles import FLUID, Particles
+
+STAGE_TIME = (0.0, 0.5, 0.5, 1.0)  # stage time offsets in units of dt
+
+
+def time_step(*, cfl: float, h: float, c_max: float, alpha: float, c_alpha: float, dim: int,
+              acc_max: float) -> float:
+    """dt = CFL h / c (eq. 10), with the viscous (0.125 h^2/nu) and body-force
+    (0.25 sqrt(h/|a|)) safeguards; nu = alpha h c / (2(d + 2)) for the artificial viscosity."""
+    dt = cfl * h / c_max
+    nu = alpha * h * c_alpha / (2.0 * (dim + 2))
+    if nu > 0.0:
+        dt = min(dt, 0.125 * h * h / nu)
+    if acc_max > 0.0 and math.isfinite(acc_max):
+        dt = min(dt, 0.25 * math.sqrt(h / acc_max))
+    return dt
+
+
+@ti.data_oriented
+class RK4:
+    def __init__(self, particles: Particles):
+        self.ps = particles
+
+    @ti.kernel
+    def begin(self):
+        """Store y0 and clear the accumulators."""
+        for i in range(self.ps.n[None]):
+            if self.ps.kind[i] == FLUID:
+                self.ps.pos_step[i] = self.ps.pos[i]
+                self.ps.vel_step[i] = self.ps.vel[i]
+                self.ps.rho_step[i] = self.ps.rho[i]
+                self.ps.acc_pos[i] = ti.Vector.zero(ti.f64, self.ps.dim)
+                self.ps.acc_vel[i] = ti.Vector.zero(self.ps.real, self.ps.dim)
+                self.ps.acc_rho[i] = 0.0
+
+    @ti.kernel
+    def stage(self, s: ti.i32, dt: ti.f64):
+        """Accumulate k_s and set the state for stage s+1 (or the final state after s = 3)."""
+        w = 1.0
+        if s == 1 or s == 2:
+            w = 2.0
+        frac = 0.5
+        if s == 2:
+            frac = 1.0
+        for i in range(self.ps.n[None]):
+            if self.ps.kind[i] == FLUID:
+                self.ps.acc_pos[i] += w * ti.cast(self.ps.vel[i], ti.f64)
+                self.ps.acc_vel[i] += w * self.ps.dvel[i]
+                self.ps.acc_rho[i] += w * self.ps.drho[i]
+                if s < 3:
+                    self.ps.pos[i] = self.ps.pos_step[i] + frac * dt * ti.cast(self.ps.vel[i], ti.f64)
+                    self.ps.vel[i] = self.ps.vel_step[i] + frac * dt * self.ps.dvel[i]
+                    self.ps.rho[i] = self.ps.rho_step[i] + frac * dt * self.ps.drho[i]
+                else:
+                    self.ps.pos[i] = self.ps.pos_step[i] + dt / 6.0 * self.ps.acc_pos[i]
+                    self.ps.vel[i] = self.ps.vel_step[i] + dt / 6.0 * self.ps.acc_vel[i]
+                    self.ps.rho[i] = self.ps.rho_step[i] + dt / 6.0 * self.ps.acc_rho[i]

@@ -1,0 +1,65 @@
+"""Prescribed rigid motions of wall bodies: displacement, velocity and acceleration at time t.
+
+Plain numpy. Any object with `state(t) -> (d, v, a)` and `is_fixed` can drive a body; the wave
+maker's paddle motions implement the same interface.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+class Fixed:
+    is_fixed = True
+
+    def __init__(self, dim: int):
+        self._zero = np.zeros(dim)
+        self.extent = self._zero  # largest |displacement| per axis
+
+    def state(self, t: float):
+        return self._zero, self._zero, self._zero
+
+
+class Sine:
+    """d(t) = r(t) A sin(2 pi t / T + phi) - A sin(phi), with a smooth C2 ramp r over `ramp` s
+    (so the body starts at rest at d = 0)."""
+
+    is_fixed = False
+
+    def __init__(self, amplitude, period: float, phase: float = 0.0, ramp: float = 0.0):
+        self.A = np.asarray(amplitude, dtype=float)
+        self.w = 2.0 * math.pi / period
+        self.phi = phase
+        self.ramp = ramp
+        self.extent = 2.0 * np.abs(self.A)
+
+    def _ramp(self, t: float):
+        if self.ramp <= 0.0 or t >= self.ramp:
+            return 1.0, 0.0, 0.0
+        if t <= 0.0:
+            return 0.0, 0.0, 0.0
+        s = t / self.ramp  # quintic smoothstep: r, r', r'' continuous at both ends
+        r = s ** 3 * (10 - 15 * s + 6 * s * s)
+        dr = 30 * s * s * (1 - s) ** 2 / self.ramp
+        ddr = 60 * s * (1 - s) * (1 - 2 * s) / self.ramp ** 2
+        return r, dr, ddr
+
+    def state(self, t: float):
+        r, dr, ddr = self._ramp(t)
+        arg = self.w * t + self.phi
+        s, c = math.sin(arg), math.cos(arg)
+        f, df, ddf = s, self.w * c, -self.w ** 2 * s
+        d = self.A * (r * f - (0.0 if self.ramp > 0 else math.sin(self.phi)))
+        v = self.A * (dr * f + r * df)
+        a = self.A * (ddr * f + 2 * dr * df + r * ddf)
+        return d, v, a
+
+
+def from_config(block: dict, dim: int):
+    kind = block["type"]
+    if kind == "fixed":
+        return Fixed(dim)
+    if kind == "sine":
+        return Sine(block["amplitude"], block["period"], block["phase"], block["ramp"])
+    raise ValueError(f"unknown motion type {kind!r}")

@@ -1,0 +1,187 @@
+"""Cell-linked neighbour search on a uniform grid (counting sort + prefix sum) and reordering.
+
+Cells are 2h wide, so all neighbours of a particle lie in the 3^d surrounding cells; cells are
+numbered with x fastest, so each row of three cells is one contiguous range of the sorted index.
+Inside a cell particles are ordered by (sub-cell, index), which makes the order, and so every sum
+over neighbours, independent of thread scheduling: runs are bit-reproducible on the CPU.
+"""
+
+import itertools
+import math
+
+import numpy as np
+import taichi as ti
+
+from .particles import PERSISTENT, Particles, bucket
+
+SCAN_BLOCK = 1024
+
+
+@ti.data_oriented
+class CellGrid:
+    def __init__(self, particles: Particles, lo, hi, cell_size: float):
+        self.ps = particles
+        dim = particles.dim
+        self.dim = dim
+        lo = np.asarray(lo, dtype=float) - cell_size  # one padding cell on every side
+        hi = np.asarray(hi, dtype=float) + cell_size
+        dims = [max(1, math.ceil((hi[a] - lo[a]) / cell_size)) for a in range(dim)]
+        self.shape = dims
+        self.n_cells = int(np.prod(dims))
+        self.lo_host, self.cell_size = lo, cell_size
+        cap_cells = bucket(self.n_cells + 1)
+        self.n_blocks_cap = cap_cells // SCAN_BLOCK + 1
+        self.lo = ti.Vector.field(dim, ti.f64, shape=())
+        self.inv_cs = ti.field(ti.f64, shape=())
+        self.dims = ti.Vector.field(dim, ti.i32, shape=())
+        self.ncell = ti.field(ti.i32, shape=())
+        self.start = ti.field(ti.i32, cap_cells + 1)
+        self.cursor = ti.field(ti.i32, cap_cells + 1)
+        self.block_sum = ti.field(ti.i32, self.n_blocks_cap + 1)
+        cap = particles.capacity
+        self.ids = ti.field(ti.i32, cap)
+        self.cell = ti.field(ti.i32, cap)
+        self.sub = ti.field(ti.i32, cap)
+        self.bad = ti.field(ti.i32, shape=())  # first particle outside the grid or non-finite
+        self.lo[None] = lo.tolist()
+        self.inv_cs[None] = 1.0 / cell_size
+        self.dims[None] = dims
+        self.ncell[None] = self.n_cells
+        # scratch copies for reordering, one per persistent field
+        self._tmp = {name: self._like(getattr(particles, name)) for name in PERSISTENT}
+        # row offsets over the axes other than x: 3^(d-1) contiguous ranges per particle
+        self.rows = [list(o) for o in itertools.product((-1, 0, 1), repeat=dim - 1)]
+        self.n_rows = len(self.rows)
+
+    @staticmethod
+    def _like(f):
+        if isinstance(f, ti.lang.matrix.MatrixField):
+            return ti.Vector.field(f.n, f.dtype, f.shape)
+        return ti.field(f.dtype, f.shape)
+
+    # ------------------------------------------------------------------ device functions
+    @ti.func
+    def cell_coords(self, x):
+        return ti.cast(ti.floor((x - self.lo[None]) * self.inv_cs[None]), ti.i32)
+
+    @ti.func
+    def flat(self, c):
+        idx = c[self.dim - 1]
+        for a in ti.static(range(self.dim - 2, -1, -1)):
+            idx = idx * self.dims[None][a] + c[a]
+        return idx
+
+    @ti.func
+    def row_span(self, c, r: ti.template()):
+        """Sorted-index range [lo, hi) of row `r` (three cells along x) around cell c."""
+        d = self.dims[None]
+        lo, hi = 0, 0
+        inside = True
+        cc = c
+        for a in ti.static(range(1, self.dim)):
+            cc[a] = c[a] + ti.static(self.rows[r][a - 1])
+            if cc[a] < 0 or cc[a] >= d[a]:
+                inside = False
+        if inside:
+            c0 = cc
+            c1 = cc
+            c0[0] = ti.max(c[0] - 1, 0)
+            c1[0] = ti.min(c[0] + 1, d[0] - 1)
+            lo = self.start[self.flat(c0)]
+            hi = self.start[self.flat(c1) + 1]
+        return lo, hi
+
+    # ------------------------------------------------------------------ kernels
+    @ti.kernel
+    def _bin(self):
+        n = self.ps.n[None]
+        nc = self.ncell[None]
+        d = self.dims[None]
+        self.bad[None] = -1
+        for c in range(nc + 1):
+            self.cursor[c] = 0
+        for i in range(n):
+            x = self.ps.pos[i]
+            rel = (x - self.lo[None]) * self.inv_cs[None]
+            ok = True
+            for a in ti.static(range(self.dim)):
+                if not (rel[a] >= 1.0 and rel[a] < d[a] - 1.0):  # also false for NaN
+                    ok = False
+            if self.ps.kind[i] == 0:
+                for a in ti.static(range(self.dim)):
+                    if not (ti.abs(self.ps.vel[i][a]) < 1e30):
+                        ok = False
+                if not (ti.abs(self.ps.rho[i]) < 1e30):
+                    ok = False
+            c = 0
+            s = 0
+            if ok:
+                ci = ti.cast(ti.floor(rel), ti.i32)
+                c = self.flat(ci)
+                for a in ti.static(range(self.dim)):
+                    if rel[a] - ci[a] >= 0.5:
+                        s += 1 << a
+            else:
+                ti.atomic_max(self.bad[None], i)
+            self.cell[i] = c
+            self.sub[i] = s
+            ti.atomic_add(self.cursor[c], 1)
+        # exclusive prefix sum of the counts: per block, over blocks, then offsets
+        nb = (nc + SCAN_BLOCK) // SCAN_BLOCK
+        for b in range(nb):
+            acc = 0
+            for k in range(SCAN_BLOCK):
+                c = b * SCAN_BLOCK + k
+                if c <= nc:
+                    self.start[c] = acc
+                    acc += self.cursor[c]
+            self.block_sum[b] = acc
+        ti.loop_config(serialize=True)
+        for b in range(1):
+            acc = 0
+            for k in range(nb):
+                v = self.block_sum[k]
+                self.block_sum[k] = acc
+                acc += v
+        for c in range(nc + 1):
+            self.start[c] += self.block_sum[c // SCAN_BLOCK]
+            self.cursor[c] = self.start[c]
+        for i in range(n):
+            k = ti.atomic_add(self.cursor[self.cell[i]], 1)
+            self.ids[k] = i
+        # deterministic order inside each cell: insertion sort by (sub-cell, index)
+        for c in range(nc):
+            a, b = self.start[c], self.start[c + 1]
+            for k in range(a + 1, b):
+                v = self.ids[k]
+                kv = self.sub[v] * n + v
+                m = k - 1
+                while m >= a and self.sub[self.ids[m]] * n + self.ids[m] > kv:
+                    self.ids[m + 1] = self.ids[m]
+                    m -= 1
+                self.ids[m + 1] = v
+
+    @ti.kernel
+    def _gather(self, src: ti.template(), tmp: ti.template()):
+        for k in range(self.ps.n[None]):
+            tmp[k] = src[self.ids[k]]
+        for k in range(self.ps.n[None]):
+            src[k] = tmp[k]
+
+    @ti.kernel
+    def _identity(self):
+        for k in range(self.ps.n[None]):
+            self.ids[k] = k
+
+    # ------------------------------------------------------------------ host API
+    def build(self) -> int:
+        """Bin all particles; returns -1, or the index of a particle that is outside the grid
+        or carries a non-finite value."""
+        self._bin()
+        return int(self.bad[None])
+
+    def reorder(self) -> None:
+        """Permute the persistent particle fields into cell order (call right after build)."""
+        for name in PERSISTENT:
+            self._gather(getattr(self.ps, name), self._tmp[name])
+        self._identity()

@@ -1,0 +1,119 @@
+"""Run directory: run.json, probes/<family>.csv, VTK snapshots + .pvd, checkpoints.
+
+Whole files are written to a temporary name and renamed into place, so a killed run never leaves
+a half-written snapshot, index or checkpoint. Probe CSVs grow one whole line per write; on resume
+they are cut back to the checkpoint's time (and any torn last line is dropped).
+"""
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+SNAPSHOT_FIELDS = ("pressure", "velocity", "density", "phase", "kind", "free_surface")
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def write_json(path: Path, data: dict) -> None:
+    atomic_write_text(path, json.dumps(data, indent=2, default=_jsonable) + "\n")
+
+
+def _jsonable(o):
+    if isinstance(o, np.generic):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    return str(o)
+
+
+class ProbeCSV:
+    """One probe family: first column time [s], then one column per probe."""
+
+    def __init__(self, path: Path, columns: list[str]):
+        self.path = path
+        self.columns = ["time"] + list(columns)
+        new = not path.exists() or path.stat().st_size == 0
+        self._fh = open(path, "a", buffering=1)
+        if new:
+            self._fh.write(",".join(self.columns) + "\n")
+
+    def write(self, t: float, values) -> None:
+        self._fh.write(",".join(f"{v:.12g}" for v in [t, *values]) + "\n")
+
+    def close(self) -> None:
+        self._fh.close()
+
+
+def truncate_csv(path: Path, t_keep: float) -> None:
+    """Keep the header and the rows with time < t_keep (drops a torn last line)."""
+    if not path.exists():
+        return
+    lines = path.read_text().splitlines(keepends=True)
+    keep = lines[:1]
+    for line in lines[1:]:
+        if not line.endswith("\n"):
+            break
+        try:
+            t = float(line.split(",", 1)[0])
+        except ValueError:
+            break
+        if t < t_keep:
+            keep.append(line)
+    atomic_write_text(path, "".join(keep))
+
+
+def write_vtu(path: Path, fields: dict, dim: int) -> None:
+    """Particles as VTK XML unstructured grid of vertices (ParaView: Point Gaussian)."""
+    import meshio
+
+    pos = fields["pos"]
+    n = len(pos)
+    pts = np.zeros((n, 3))
+    pts[:, :dim] = pos
+    vel = np.zeros((n, 3))
+    vel[:, :dim] = fields["vel"]
+    data = {"pressure": fields["p"].astype(np.float64), "velocity": vel,
+            "density": fields["rho"].astype(np.float64), "phase": fields["phase"].astype(np.int32),
+            "kind": fields["kind"].astype(np.int32), "free_surface": fields["fs"].astype(np.int32),
+            "id": fields["pid"].astype(np.int32)}
+    mesh = meshio.Mesh(pts, [("vertex", np.arange(n).reshape(-1, 1))], point_data=data)
+    tmp = path.with_name(path.name + ".tmp")
+    meshio.write(tmp, mesh, file_format="vtu")
+    os.replace(tmp, path)
+
+
+def write_pvd(path: Path, entries: list[tuple[float, str]]) -> None:
+    rows = "\n".join(f'    <DataSet timestep="{t:.9g}" group="" part="0" file="{f}"/>'
+                     for t, f in entries)
+    atomic_write_text(path, '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n'
+                      f"  <Collection>\n{rows}\n  </Collection>\n</VTKFile>\n")
+
+
+def save_checkpoint(directory: Path, step: int, arrays: dict, meta: dict, keep: int = 2) -> Path:
+    directory.mkdir(parents=True, exist_ok=True)
+    path = directory / f"ckpt_{step:09d}.npz"
+    tmp = directory / f"ckpt_{step:09d}.tmp.npz"
+    np.savez(tmp, **arrays)
+    os.replace(tmp, path)
+    write_json(directory / "latest.json", dict(meta, file=path.name, step=step))
+    for old in sorted(directory.glob("ckpt_*.npz"))[:-keep]:
+        if ".tmp" not in old.name:
+            old.unlink()
+    return path
+
+
+def load_checkpoint(directory: Path) -> tuple[dict, dict] | None:
+    latest = directory / "latest.json"
+    if not latest.exists():
+        return None
+    meta = json.loads(latest.read_text())
+    with np.load(directory / meta["file"]) as data:
+        arrays = {k: data[k] for k in data.files}
+    return arrays, meta

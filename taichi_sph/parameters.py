@@ -1,0 +1,32 @@
+"""Scheme constants as 0-d Taichi fields: kernels read them at run time, so changing a value
+(a case, a switch, a resolution) never forces a recompile."""
+
+import taichi as ti
+
+from . import kernel as K
+
+
+@ti.data_oriented
+class SchemeParams:
+    def __init__(self, dim: int, real):
+        f = lambda dtype=real: ti.field(dtype, shape=())  # noqa: E731
+        self.dx, self.h, self.a_d, self.w_dx = f(), f(), f(), f()
+        self.gravity = ti.Vector.field(dim, real, shape=())
+        self.delta, self.alpha = f(), f()
+        self.tic = f(ti.i32)
+        self.shift_prefactor, self.shift_R, self.shift_cap = f(), f(), f()
+        self.shift_n = f(ti.i32)
+        self.lambda_surface, self.lambda_interior, self.lambda_splash = f(), f(), f()
+
+    def set(self, *, dim, dx, h, gravity, delta, alpha, tic, shift_prefactor, shift_R, shift_n,
+            shift_cap, lambda_surface, lambda_interior, lambda_splash) -> None:
+        self.dx[None], self.h[None] = dx, h
+        self.a_d[None] = K.normalisation(dim, h)
+        self.w_dx[None] = float(K.w_numpy(dx, h, dim))
+        self.gravity[None] = gravity
+        self.delta[None], self.alpha[None], self.tic[None] = delta, alpha, int(tic)
+        self.shift_prefactor[None], self.shift_R[None] = shift_prefactor, shift_R
+        self.shift_n[None], self.shift_cap[None] = shift_n, shift_cap
+        self.lambda_surface[None] = lambda_surface
+        self.lambda_interior[None] = lambda_interior
+        self.lambda_splash[None] = lambda_splash

@@ -1,0 +1,107 @@
+"""Particle store: one structure-of-arrays set for fluid and wall-ghost particles.
+
+Fields are allocated once at a capacity (rounded up to a power of two so that cases of similar
+size share Taichi's compiled kernels); kernels take the active count `n` from a 0-d field.
+Positions are always float64 (NUMERICS 7); every other float field uses the run's precision.
+"""
+
+import numpy as np
+import taichi as ti
+
+FLUID = 0
+WALL = 1
+WATER = 0
+AIR = 1
+N_PHASES = 2
+MAX_BODIES = 32
+
+
+def bucket(n: int, minimum: int = 1024) -> int:
+    """Next power of two >= n."""
+    size = minimum
+    while size < n:
+        size *= 2
+    return size
+
+
+# Fields that describe a particle and survive a step; reordering and checkpoints move these.
+PERSISTENT = ("pos", "vel", "rho", "mass", "kind", "phase", "body", "pos_init", "pid")
+
+
+@ti.data_oriented
+class Particles:
+    def __init__(self, dim: int, capacity: int, real):
+        self.dim = dim
+        self.real = real
+        self.np_real = np.float64 if real == ti.f64 else np.float32
+        self.capacity = bucket(capacity)
+        cap = self.capacity
+        vec = ti.types.vector(dim, real)
+        vec64 = ti.types.vector(dim, ti.f64)
+        mat = ti.types.matrix(dim, dim, real)
+        self.n = ti.field(ti.i32, shape=())
+        # state
+        self.pos = ti.Vector.field(dim, ti.f64, cap)
+        self.vel = vec.field(shape=cap)
+        self.rho = ti.field(real, cap)
+        self.mass = ti.field(real, cap)  # fluid: mass [kg]; ghost: lattice volume dx^d [m^d]
+        self.kind = ti.field(ti.i32, cap)
+        self.phase = ti.field(ti.i32, cap)
+        self.body = ti.field(ti.i32, cap)  # wall body index, -1 for fluid
+        self.pos_init = vec64.field(shape=cap)  # ghost reference position (body at rest)
+        self.pid = ti.field(ti.i32, cap)  # original index, stable across reordering
+        # derived each stage
+        self.p = ti.field(real, cap)
+        self.L = mat.field(shape=cap)  # renormalisation matrix (NUMERICS 2)
+        self.grad_rho = vec.field(shape=cap)  # <grad rho>^L
+        self.normal = vec.field(shape=cap)
+        self.lam = ti.field(real, cap)
+        self.fs = ti.field(ti.i32, cap)  # 1 = free-surface particle
+        self.n_fluid_nb = ti.field(ti.i32, cap)
+        self.drho = ti.field(real, cap)
+        self.dvel = vec.field(shape=cap)
+        self.shift = vec.field(shape=cap)
+        # RK4 registers
+        self.pos_step = vec64.field(shape=cap)
+        self.vel_step = vec.field(shape=cap)
+        self.rho_step = ti.field(real, cap)
+        self.acc_pos = vec64.field(shape=cap)
+        self.acc_vel = vec.field(shape=cap)
+        self.acc_rho = ti.field(real, cap)
+        # per-phase constants (eq. 4) and per-body kinematics (NUMERICS 8)
+        self.rho0 = ti.field(real, N_PHASES)
+        self.gamma = ti.field(real, N_PHASES)
+        self.c0 = ti.field(real, N_PHASES)
+        self.B = ti.field(real, N_PHASES)
+        self.body_disp = vec64.field(shape=MAX_BODIES)
+        self.body_vel = vec.field(shape=MAX_BODIES)
+        self.body_acc = vec.field(shape=MAX_BODIES)
+
+    def count(self) -> int:
+        return int(self.n[None])
+
+    def load(self, arrays: dict[str, np.ndarray]) -> None:
+        """Copy host arrays (persistent fields, first n rows) into the store."""
+        n = len(arrays["pos"])
+        if n > self.capacity:
+            raise ValueError(f"{n} particles exceed the capacity {self.capacity}")
+        self.n[None] = n
+        for name in PERSISTENT:
+            f = getattr(self, name)
+            full = f.to_numpy()
+            full[:n] = arrays[name]
+            if name == "body":
+                full[n:] = -1
+            f.from_numpy(full)
+
+    def snapshot(self, names=PERSISTENT) -> dict[str, np.ndarray]:
+        """Host copies of the active rows of the named fields (output and checkpoints only)."""
+        n = self.count()
+        return {name: getattr(self, name).to_numpy()[:n] for name in names}
+
+    def set_phase_constants(self, table: list[dict]) -> None:
+        for k, ph in enumerate(table):
+            self.rho0[k] = ph["rho0"]
+            self.gamma[k] = ph["gamma"]
+            self.c0[k] = ph["c0"]
+            self.B[k] = ph["c0"] ** 2 * ph["rho0"] / ph["gamma"]
