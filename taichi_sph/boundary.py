@@ -46,7 +46,8 @@ class GhostBoundary:
 
     @ti.kernel
     def extrapolate_pressure(self):
-        """p_w = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf] / sum_f W_wf  (NUMERICS 8)."""
+        """p_w = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf] / sum_f W_wf  (NUMERICS 8),
+        bounded below by min(0, sum_f p_f W_wf / sum_f W_wf)."""
         h, a_d, g = self.prm.h[None], self.prm.a_d[None], self.prm.gravity[None]
         two_h2 = 4.0 * h * h
         for w in range(self.ps.n[None]):
@@ -71,4 +72,8 @@ class GhostBoundary:
                 pw = 0.0
                 if sw > 0.0:
                     pw = (sp + (g - self.ps.body_acc[self.ps.body[w]]).dot(srho)) / sw
+                    # the body-force term alone never pulls a ghost into tension (ghosts above a
+                    # free surface would suck the fluid up the wall); fluid in tension still
+                    # gives tension on the wall (suction under a deck)
+                    pw = ti.max(pw, ti.min(0.0, sp / sw))
                 self.ps.p[w] = pw

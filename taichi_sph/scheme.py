@@ -55,14 +55,17 @@ class DeltaPlusScheme:
 
     @ti.func
     def neighbour_density_volume(self, j, phase_i):
-        """rho_j and V_j as seen by a particle of phase_i (ghosts: inverse EOS of phase_i)."""
+        """rho_j and V_j as seen by a particle of phase_i. A ghost's density comes from the
+        inverse EOS of phase_i; its volume is its lattice cell (kept in `mass`): a ghost is a piece
+        of wall, and a pressure-dependent volume would make deep walls look thinner than the fluid
+        and shifting would drift particles into them."""
         rho_j = self.ps.rho[j]
-        v_j = 0.0
+        v_j = self.ps.mass[j]
         if self.ps.kind[j] == FLUID:
             v_j = self.ps.mass[j] / rho_j
         else:
-            rho_j = eos.density(self.ps.p[j], self.ps.rho0[phase_i], self.ps.B[phase_i], self.ps.gamma[phase_i])
-            v_j = self.ps.mass[j] * self.ps.rho0[phase_i] / rho_j
+            rho_j = eos.density(self.ps.p[j], self.ps.rho0[phase_i], self.ps.B[phase_i],
+                                self.ps.gamma[phase_i])
         return rho_j, v_j
 
     @ti.kernel
@@ -127,6 +130,7 @@ class DeltaPlusScheme:
                 visc = ti.Vector.zero(self.ps.real, self.ps.dim)
                 shift_sum = ti.Vector.zero(self.ps.real, self.ps.dim)
                 in_sf = self.ps.fs[i]
+                wall_dir = ti.Vector.zero(self.ps.real, self.ps.dim)
                 ci = self.grid.cell_coords(xi)
                 for r in ti.static(range(self.grid.n_rows)):
                     lo, hi = self.grid.row_span(ci, r)
@@ -144,6 +148,8 @@ class DeltaPlusScheme:
                         u_ji = self.ps.vel[j] - ui
                         ghost = self.ps.kind[j] != FLUID
                         same = ghost or self.ps.phase[j] == ph
+                        if ghost:
+                            wall_dir += gw * v_j
                         drho_cont += continuity(rho_i, u_ji, gw, v_j)
                         sum_pgw += self.ps.p[j] * gw * v_j
                         sum_gw += gw * v_j
@@ -165,5 +171,6 @@ class DeltaPlusScheme:
                 self.ps.dvel[i] = acc
                 ti.atomic_max(self.acc_max[None], acc.norm())
                 if with_shift:
-                    self.ps.shift[i] = shifting_limit(-self.prm.shift_prefactor[None] * shift_sum, in_sf,
-                                                 self.ps.normal[i], self.ps.lam[i], self.ps.fs[i], self.prm)
+                    self.ps.shift[i] = shifting_limit(-self.prm.shift_prefactor[None] * shift_sum,
+                                                      in_sf, unit_normal(wall_dir), self.ps.normal[i],
+                                                      self.ps.lam[i], self.ps.fs[i], self.prm)

@@ -5,6 +5,10 @@ The sum is taken in the last RK stage's right-hand-side pass (same phase + ghost
 particles away); the shift is applied once after the RK4 update, field values are not corrected.
 In S_F the normal component is removed, splash particles (lambda < lambda_splash on the free
 surface) are not shifted, and |dr| is capped at shift_cap (absolute, set from dx).
+Contact lines: where the free surface meets a wall, the ghosts above the water make the free
+surface look like a concave corner, n tilts toward the wall and the tangential remainder of dr
+creeps particles up the wall step after step (seen in the hydrostatic tank); so S_F particles
+with wall ghosts in their support are not shifted.
 """
 
 import taichi as ti
@@ -19,12 +23,16 @@ def shifting_weight(w_ij, prm: ti.template()):
 
 
 @ti.func
-def shifting_limit(dr, in_sf, n, lam, fs, prm: ti.template()):
-    """Free-surface correction (I - n n) dr in S_F, no shift for splashes, then the cap."""
+def shifting_limit(dr, in_sf, n_wall, n, lam, fs, prm: ti.template()):
+    """Free-surface correction (I - n n) dr in S_F, no shift for splashes nor at contact lines
+    (S_F particles with wall ghosts in their support), then the cap."""
     res = dr
     if in_sf == 1:
         res = dr - dr.dot(n) * n
-    if fs == 1 and lam < prm.lambda_splash[None]:
+    near_wall = n_wall.norm() > 0.0
+    if near_wall:
+        res = res - res.dot(n_wall) * n_wall
+    if (fs == 1 and lam < prm.lambda_splash[None]) or (in_sf == 1 and near_wall):
         res = dr * 0.0
     norm = res.norm()
     cap = prm.shift_cap[None]
