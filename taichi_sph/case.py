@@ -218,6 +218,10 @@ def build(cfg: dict) -> Case:
     # the region particles must stay in
     if cfg["runtime"]["domain"] is not None:
         lo, hi = _split(cfg["runtime"]["domain"], dim)
+        outside = ~np.all((arrays["pos"] > lo) & (arrays["pos"] < hi), axis=1)
+        if outside.any():
+            raise ConfigError(f"runtime.domain = {cfg['runtime']['domain']}: {outside.sum()} "
+                              "particles (fluid or walls) start outside it")
     else:
         allp = arrays["pos"]
         lo, hi = allp.min(axis=0), allp.max(axis=0)

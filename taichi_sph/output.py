@@ -45,7 +45,8 @@ class ProbeCSV:
             self._fh.write(",".join(self.columns) + "\n")
 
     def write(self, t: float, values) -> None:
-        self._fh.write(",".join(f"{v:.12g}" for v in [t, *values]) + "\n")
+        # time in full precision (resume cuts the file at a time), values to 12 digits
+        self._fh.write(",".join([repr(float(t)), *(f"{v:.12g}" for v in values)]) + "\n")
 
     def close(self) -> None:
         self._fh.close()
@@ -64,7 +65,7 @@ def truncate_csv(path: Path, t_keep: float) -> None:
             t = float(line.split(",", 1)[0])
         except ValueError:
             break
-        if t < t_keep:
+        if t < t_keep - 1e-9 * max(1.0, abs(t_keep)):
             keep.append(line)
     atomic_write_text(path, "".join(keep))
 

@@ -6,7 +6,8 @@
 - surge front: largest x + dx/2 of fluid particles in a band above the bottom that have at least
   `min_neighbours` fluid neighbours (isolated droplets are ignored);
 - diagnostics (host side, at a coarser interval): volume, kinetic energy, momentum, angular
-  velocity about the centroid, free-surface counts and interior voids.
+  velocity about the centroid (L_z / I, whole fluid, and inside `void_radius`: the core),
+  free-surface counts and interior voids (free-surface particles inside `void_radius`).
 """
 
 import numpy as np
@@ -98,7 +99,8 @@ class FrontProbes:
 
 
 DIAGNOSTIC_COLUMNS = ("volume", "kinetic_energy", "momentum_x", "momentum_y", "angular_velocity",
-                      "mean_density", "max_speed", "free_surface", "interior_voids")
+                      "core_angular_velocity", "mean_density", "max_speed", "free_surface",
+                      "interior_voids")
 
 
 def diagnostics(state: dict, void_radius: float) -> list[float]:
@@ -110,11 +112,16 @@ def diagnostics(state: dict, void_radius: float) -> list[float]:
     rel = x - centre
     lz = (m * (rel[:, 0] * u[:, 1] - rel[:, 1] * u[:, 0])).sum()
     inertia = (m * (rel[:, 0] ** 2 + rel[:, 1] ** 2)).sum()
-    voids = 0
+    voids, core_omega = 0, 0.0
     if void_radius > 0:
-        voids = int(np.count_nonzero(fs & (np.linalg.norm(rel, axis=1) < void_radius)))
+        dist = np.linalg.norm(rel, axis=1)
+        core = dist < void_radius
+        voids = int(np.count_nonzero(fs & core))
+        r2 = (rel[core] ** 2).sum(1)
+        cross = rel[core, 0] * u[core, 1] - rel[core, 1] * u[core, 0]
+        core_omega = float((m[core] * cross).sum() / (m[core] * r2).sum()) if core.any() else 0.0
     speed = np.linalg.norm(u, axis=1)
     return [float((m / rho).sum()), float(0.5 * (m * speed ** 2).sum()),
             float((m * u[:, 0]).sum()), float((m * u[:, 1]).sum()),
-            float(lz / inertia) if inertia > 0 else 0.0, float(rho.mean()),
+            float(lz / inertia) if inertia > 0 else 0.0, core_omega, float(rho.mean()),
             float(speed.max()), int(fs.sum()), voids]

@@ -103,12 +103,15 @@ class DeltaPlusScheme:
                                 sum_drho += (rho_j - rho_i) * gw
                                 if self.ps.kind[j] == FLUID:
                                     n_fluid += 1
+                lam = smallest_eigenvalue(m)
+                # renormalise only where M is well conditioned: in films and drops
+                # (lambda <= lambda_surface) M^-1 amplifies noise into <grad rho> and the normals
                 l_mat = ti.Matrix.identity(self.ps.real, self.ps.dim)
-                if ti.abs(m.determinant()) > 1e-3:
+                if lam > self.prm.lambda_surface[None]:
                     l_mat = m.inverse()
                 self.ps.L[i] = l_mat
                 self.ps.grad_rho[i] = l_mat @ sum_drho
-                self.ps.lam[i] = smallest_eigenvalue(m)
+                self.ps.lam[i] = lam
                 self.ps.normal[i] = unit_normal(-(l_mat @ sum_gw))
                 self.ps.n_fluid_nb[i] = n_fluid
 

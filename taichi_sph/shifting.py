@@ -9,6 +9,10 @@ Contact lines: where the free surface meets a wall, the ghosts above the water m
 surface look like a concave corner, n tilts toward the wall and the tangential remainder of dr
 creeps particles up the wall step after step (seen in the hydrostatic tank); so S_F particles
 with wall ghosts in their support are not shifted.
+Walls: next to a wall the component of dr along the wall direction n_w (the unit vector of
+sum over ghosts of grad W V) is removed, so particles slide along walls but are never shifted
+into or away from them; with full shifting there the hydrostatic bottom pressure drifted by 3 %
+over t sqrt(g/H) = 20, with this rule by < 0.5 %.
 """
 
 import taichi as ti

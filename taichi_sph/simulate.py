@@ -46,6 +46,15 @@ def resolved_config(args) -> dict:
     return load_case(args.case, overrides)
 
 
+def _resume_differences(old: dict, new: dict) -> list[str]:
+    """Sections that differ between the checkpointed run and this one (end time excepted)."""
+    a, b = json.loads(json.dumps(old)), json.loads(json.dumps(new))
+    for cfg in (a, b):
+        cfg["case"].pop("end_time", None)
+        cfg["output"].pop("dir", None)
+    return [k for k in b if a.get(k) != b[k]]
+
+
 def _versions() -> dict:
     import meshio
     import numpy
@@ -73,11 +82,10 @@ def main(argv=None) -> int:
         if not run_json.exists():
             print(f"error: --resume: {run_json} does not exist", file=sys.stderr)
             return 2
-        old = json.loads(run_json.read_text())["config"]
-        if json.loads(json.dumps(old)) != json.loads(json.dumps(public_cfg)):
-            diff = [k for k in public_cfg if old.get(k) != json.loads(json.dumps(public_cfg[k]))]
+        diff = _resume_differences(json.loads(run_json.read_text())["config"], public_cfg)
+        if diff:
             print(f"error: --resume: the case differs from the run's run.json in: "
-                  f"{', '.join(diff)}", file=sys.stderr)
+                  f"{', '.join(diff)} (only case.end_time may change)", file=sys.stderr)
             return 2
 
     from . import output, runtime

@@ -150,6 +150,10 @@ class Simulation:
         self.void_radius = cfg["probes"]["void_radius"]
         for sub in ("probes", "snapshots", "checkpoints"):
             (self.run_dir / sub).mkdir(parents=True, exist_ok=True)
+            if not resume:  # a new run into an old directory starts clean
+                for old in (self.run_dir / sub).iterdir():
+                    if old.is_file():
+                        old.unlink()
         self.snapshots: list[tuple[float, str]] = []
         self.next = {"probe": 0.0, "diag": 0.0, "snap": 0.0, "ckpt": 0.0}
         self.resumed_from = None

@@ -1,0 +1,66 @@
+"""Case-file validation: every mistake stops the run before compiling, with one clear line."""
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from taichi_sph.config import ConfigError, SCHEMA, load_case, markdown_reference, resolve
+
+from conftest import CONFIGS, ROOT
+
+
+def base():
+    return {"fluid": [{"box": [0, 0, 1, 1]}]}
+
+
+@pytest.mark.parametrize("raw, words", [
+    ({"scheme": {"cfll": 1.0}}, ["scheme.cfll", "unknown key", "cfl"]),
+    ({"scheme": {"cfl": 3.0}}, ["scheme.cfl", "3.0", "<= 2"]),
+    ({"scheme": {"tic": "yes"}}, ["scheme.tic", "true or false"]),
+    ({"case": {"end_time": -1}}, ["case.end_time", "> 0"]),
+    ({"runtime": {"arch": "tpu"}}, ["runtime.arch", "one of cpu, cuda, vulkan, auto"]),
+    ({"physics": {"gravity": [0, -9.81, 0]}}, ["physics.gravity", "2 numbers"]),
+    ({"walls": [{"type": "tank"}]}, ["walls[0].box", "required"]),
+    ({"walls": [{"type": "box", "box": [0, 0, 1, 1]}]}, ["walls[0].type", "tank"]),
+])
+def test_mistakes_name_key_value_and_allowed(raw, words):
+    cfg = base()
+    cfg.update(raw)
+    with pytest.raises(ConfigError) as err:
+        resolve(cfg)
+    msg = str(err.value)
+    assert "\n" not in msg
+    for w in words:
+        assert w in msg, msg
+
+
+def test_defaults_and_dotted_overrides():
+    cfg = resolve(base(), ["scheme.tic=false", "fluid.0.box=[0, 0, 2, 1]"])
+    assert cfg["scheme"]["tic"] is False
+    assert cfg["fluid"][0]["box"] == [0.0, 0.0, 2.0, 1.0]
+    assert cfg["scheme"]["delta"] == 0.1 and cfg["scheme"]["alpha"] == 0.02
+
+
+def test_every_shipped_case_is_valid():
+    for path in sorted(CONFIGS.glob("*.yaml")):
+        load_case(path)
+
+
+def test_reference_table_lists_every_key():
+    table = markdown_reference()
+    for key in ("scheme.tic", "walls[].motion.amplitude", "probes.pressure[].segment",
+                "runtime.precision", "output.checkpoint_interval"):
+        assert f"| {key} |" in table
+    assert (ROOT / "docs/config.md").read_text().count("|") >= table.count("|") - 2, \
+        "docs/config.md is stale: python -m taichi_sph.config > docs/config.md"
+
+
+def test_cli_reports_a_mistake_in_one_line_with_exit_2(tmp_path):
+    case = tmp_path / "bad.yaml"
+    case.write_text(yaml.safe_dump({"fluid": [{"box": [0, 0, 1, 1]}], "scheme": {"delta": "x"}}))
+    res = subprocess.run([sys.executable, "-m", "taichi_sph.simulate", str(case)],
+                         capture_output=True, text=True, cwd=tmp_path)
+    assert res.returncode == 2
+    assert "Traceback" not in res.stderr
+    assert "scheme.delta = 'x': must be a number" in res.stderr

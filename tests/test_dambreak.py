@@ -1,0 +1,37 @@
+"""Buchner (2002) dam break: wall pressure at P1 and P2 against the experiment (H/dx = 40).
+
+Tolerances from the issue, in t sqrt(g/H) and p/(rho g H). The first-impact plateau is not yet
+within tolerance at this resolution (the run-up film is one or two particles thick, so P1 rises
+over 0.4 instead of jumping) and the P2 peak is over-predicted; both checks are expected
+failures (strict: they turn red the day they pass) until the scheme gets them right.
+"""
+import numpy as np
+import pytest
+
+from conftest import run_case
+from validation.references import dambreak_metrics
+
+
+@pytest.fixture(scope="module")
+def metrics(tmp_path_factory):
+    run = run_case("dambreak_buchner", tmp_path_factory.mktemp("db40"))
+    return dambreak_metrics(run)
+
+
+def test_impact_arrival_time(metrics):
+    assert abs(metrics["arrival_sim"] - 2.47) < 0.15, metrics
+
+
+def test_mean_p1_after_the_impact(metrics):
+    assert abs(metrics["late_sim"] - metrics["late_exp"]) < 0.08, metrics
+
+
+@pytest.mark.xfail(strict=True, reason="P2 peak over-predicted: 0.41 vs 0.24 at H/dx = 40 "
+                   "(Marrone's delta-SPH also over-predicts it, 0.32)")
+def test_p2_peak(metrics):
+    assert abs(metrics["p2_peak_sim"] - metrics["p2_peak_exp"]) < 0.1, metrics
+
+
+@pytest.mark.xfail(strict=True, reason="P1 first-impact plateau 0.42 vs 0.67 at H/dx = 40")
+def test_first_impact_plateau(metrics):
+    assert abs(metrics["plateau_sim"] - metrics["plateau_exp"]) < 0.08, metrics

@@ -1,0 +1,100 @@
+"""Kernel, neighbour search, float64 positions and the EOS: unit checks against exact answers."""
+import math
+
+import numpy as np
+import pytest
+import taichi as ti
+
+from taichi_sph import eos
+from taichi_sph import kernel as K
+
+
+def test_wendland_is_normalised_and_gradient_matches_derivative():
+    h, dx = 0.02, 0.01
+    g = (np.arange(-10, 11) * dx)
+    X, Y = np.meshgrid(g, g)
+    r = np.hypot(X, Y)
+    assert abs(K.w_numpy(r, h, 2).sum() * dx * dx - 1.0) < 2e-3  # lattice sum, h = 2 dx
+    # F = -W'(r)/r, checked against a central difference
+    rs = np.linspace(0.1 * h, 1.9 * h, 7)
+    dW = (K.w_numpy(rs + 1e-7, h, 2) - K.w_numpy(rs - 1e-7, h, 2)) / 2e-7
+    a_d = K.normalisation(2, h)
+    F = 5 * a_d * (1 - rs / (2 * h)) ** 3 / h ** 2
+    np.testing.assert_allclose(F, -dW / rs, rtol=1e-6)
+
+
+def test_tait_eos_round_trip():
+    rho = np.array([990.0, 1000.0, 1010.0])
+    p = eos.pressure_numpy(rho, 1000.0, 20.0, 7.0)
+    np.testing.assert_allclose(eos.density_numpy(p, 1000.0, 20.0, 7.0), rho, rtol=1e-12)
+    assert p[1] == 0.0 and p[0] < 0 < p[2]
+
+
+@pytest.fixture()
+def small_store(taichi_cpu):
+    from taichi_sph.particles import Particles
+
+    return Particles(2, 600, ti.f64)
+
+
+def test_cell_grid_finds_exactly_the_brute_force_pairs(small_store):
+    from taichi_sph.neighbours import CellGrid
+
+    rng = np.random.default_rng(1)
+    n, h = 500, 0.05
+    pos = rng.uniform(0, 1, (n, 2))
+    ps = small_store
+    ps.load({"pos": pos, "vel": np.zeros((n, 2)), "rho": np.ones(n), "mass": np.ones(n),
+             "kind": np.zeros(n, np.int32), "phase": np.zeros(n, np.int32),
+             "body": -np.ones(n, np.int32), "pos_init": pos, "pid": np.arange(n, dtype=np.int32)})
+    grid = CellGrid(ps, [0, 0], [1, 1], 2 * h)
+    counts = ti.field(ti.i32, ps.capacity)
+
+    @ti.kernel
+    def count():
+        for i in range(ps.n[None]):
+            c = grid.cell_coords(ps.pos[i])
+            m = 0
+            for r in ti.static(range(grid.n_rows)):
+                lo, hi = grid.row_span(c, r)
+                for k in range(lo, hi):
+                    j = grid.ids[k]
+                    if j != i and (ps.pos[j] - ps.pos[i]).norm() < 2 * h:
+                        m += 1
+            counts[i] = m
+
+    assert grid.build() == -1
+    grid.reorder()
+    count()
+    got = counts.to_numpy()[:n]
+    p = ps.pos.to_numpy()[:n]
+    d = np.linalg.norm(p[:, None] - p[None], axis=2)
+    want = ((d < 2 * h).sum(1) - 1)
+    np.testing.assert_array_equal(got, want)
+    # reordering permutes, never loses or duplicates, particles
+    assert sorted(ps.pid.to_numpy()[:n].tolist()) == list(range(n))
+    np.testing.assert_allclose(np.sort(p[:, 0]), np.sort(pos[:, 0]))
+
+
+def test_float64_positions_keep_small_displacements_far_from_the_origin(small_store):
+    """NUMERICS 7: at x = 20 m an f32 position cannot hold one RK stage's displacement."""
+    from taichi_sph.integrator import RK4
+
+    ps = small_store
+    n = 1
+    x0 = np.array([[20.0, 1.0]])
+    ps.load({"pos": x0, "vel": np.array([[1e-3, 0.0]]), "rho": np.ones(n), "mass": np.ones(n),
+             "kind": np.zeros(n, np.int32), "phase": np.zeros(n, np.int32),
+             "body": -np.ones(n, np.int32), "pos_init": x0, "pid": np.zeros(n, np.int32)})
+    rk = RK4(ps)
+    dt, steps = 1e-4, 200
+    for _ in range(steps):
+        rk.begin()
+        for s in range(4):
+            rk.stage(s, dt)
+    x = ps.pos.to_numpy()[0, 0]
+    assert abs((x - 20.0) - steps * dt * 1e-3) < 1e-12
+    x32 = np.float32(20.0)
+    for _ in range(steps):
+        x32 = np.float32(x32 + np.float32(dt * 1e-3))
+    assert x32 == np.float32(20.0)  # float32 would not have moved at all

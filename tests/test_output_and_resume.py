@@ -1,0 +1,87 @@
+"""Run directory contents, failure reporting, and bit-identical resume after a kill."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ET
+
+import meshio
+import numpy as np
+import pytest
+
+from conftest import CONFIGS
+
+CASE = str(CONFIGS / "hydrostatic.yaml")
+SETS = ["--resolution", "10", "--set", "output.checkpoint_interval=0.1", "--set",
+        "output.snapshot_interval=0.25", "--quiet"]
+
+
+def simulate(out, *extra, wait=True):
+    cmd = [sys.executable, "-m", "taichi_sph.simulate", CASE, "--out", str(out), *SETS, *extra]
+    if not wait:
+        return subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    return subprocess.run(cmd, capture_output=True, text=True)
+
+
+@pytest.fixture(scope="module")
+def full_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("full")
+    res = simulate(out, "--end-time", "0.8")
+    assert res.returncode == 0, res.stderr
+    return out
+
+
+def test_run_directory_layout(full_run):
+    info = json.loads((full_run / "run.json").read_text())
+    assert info["status"] == "complete"
+    assert info["backend"]["arch"] == "cpu" and info["backend"]["positions"] == "f64"
+    for key in ("dx", "c0", "particles", "versions", "config"):
+        assert key in info
+    assert info["summary"]["steps"] > 0 and info["summary"]["wall_s"] > 0
+    header = (full_run / "probes/pressure.csv").read_text().splitlines()[0]
+    assert header == "time,bottom,mid"
+    pvd = ET.parse(full_run / "snapshots.pvd").getroot()
+    files = [d.get("file") for d in pvd.iter("DataSet")]
+    assert len(files) >= 4
+    m = meshio.read(full_run / files[-1])
+    for field in ("pressure", "velocity", "density", "phase", "kind", "free_surface"):
+        assert field in m.point_data
+    assert m.point_data["velocity"].shape[1] == 3
+    assert not list(full_run.rglob("*.tmp*"))
+
+
+def test_resume_after_kill_is_bit_identical(full_run, tmp_path):
+    proc = simulate(tmp_path, "--end-time", "0.8", wait=False)
+    latest = tmp_path / "checkpoints/latest.json"
+    deadline = time.time() + 240
+    while time.time() < deadline:
+        if latest.exists() and json.loads(latest.read_text())["t"] >= 0.3:
+            break
+        if proc.poll() is not None:
+            pytest.fail("run ended before it could be killed")
+        time.sleep(0.05)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    res = simulate(tmp_path, "--end-time", "0.8", "--resume")
+    assert res.returncode == 0, res.stderr
+    a = (full_run / "probes/pressure.csv").read_text()
+    b = (tmp_path / "probes/pressure.csv").read_text()
+    assert a == b
+    for name in ("pressure", "velocity", "density"):
+        fa = meshio.read(sorted((full_run / "snapshots").glob("*.vtu"))[-1]).point_data[name]
+        fb = meshio.read(sorted((tmp_path / "snapshots").glob("*.vtu"))[-1]).point_data[name]
+        np.testing.assert_array_equal(fa, fb)
+    assert json.loads((tmp_path / "run.json").read_text())["resumed_from"]["t"] >= 0.3
+
+
+def test_particles_leaving_the_domain_stop_the_run_with_a_message(tmp_path):
+    res = simulate(tmp_path, "--end-time", "2", "--set",
+                   "runtime.domain=[-0.5, -0.5, 1.5, 0.9]", "--set", "fluid.0.velocity=[0, 5]")
+    assert res.returncode == 3
+    assert "left the domain" in res.stderr and "t = " in res.stderr and "particle" in res.stderr
+    assert "Traceback" not in res.stderr
+    info = json.loads((tmp_path / "run.json").read_text())
+    assert info["status"] == "failed"
+    assert list((tmp_path / "snapshots").glob("*.vtu"))  # the last good snapshot is kept

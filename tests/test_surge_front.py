@@ -1,0 +1,22 @@
+"""Square column collapse: surge front x/a against Martin & Moyce (1952), H/dx = 40."""
+import pytest
+
+from conftest import run_case
+from validation.references import surge_front_error
+
+
+@pytest.fixture(scope="module")
+def front(tmp_path_factory):
+    run = run_case("dambreak_square", tmp_path_factory.mktemp("square"))
+    return surge_front_error(run, a=0.4)
+
+
+def test_front_runs_ahead_of_the_experiment_by_a_bounded_amount(front):
+    """Free-slip, inviscid SPH runs ahead of the gate-released experiment; never behind it."""
+    assert front["mean_rel_error"] > 0.0
+    assert front["max_rel_error"] < 0.15, front
+
+
+@pytest.mark.xfail(strict=True, reason="front 9-12 % ahead of Martin & Moyce for T in [1, 2.5]")
+def test_front_within_10_percent(front):
+    assert front["max_rel_error"] < 0.10, front

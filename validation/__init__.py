@@ -1,0 +1,1 @@
+"""Validation cases: reference data (data/, with source headers) and comparison helpers."""

@@ -1,0 +1,79 @@
+"""Published reference data and the comparisons the validation tests and scripts make."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+DATA = Path(__file__).parent / "data"
+
+
+def load(name: str) -> dict[str, np.ndarray]:
+    """A reference CSV (comment lines '#', one header row) as {column: array}."""
+    lines = [ln for ln in (DATA / name).read_text().splitlines() if ln and not ln.startswith("#")]
+    header = [c.strip() for c in lines[0].split(",")]
+    rows = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
+    return {c: rows[:, k] for k, c in enumerate(header)}
+
+
+def load_probe_csv(path) -> dict[str, np.ndarray]:
+    """A run's probes/<family>.csv as {column: array}."""
+    return load_abs(Path(path))
+
+
+def load_abs(path: Path) -> dict[str, np.ndarray]:
+    lines = [ln for ln in path.read_text().splitlines() if ln and not ln.startswith("#")]
+    header = lines[0].split(",")
+    rows = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
+    return {c: rows[:, k] for k, c in enumerate(header)}
+
+
+def window_mean(t, y, t0: float, t1: float) -> float:
+    sel = (t >= t0) & (t <= t1)
+    return float(np.mean(y[sel]))
+
+
+def smooth(t, y, width: float = 0.1):
+    """Centred moving average over `width` (in t's units): the sensor's and the digitised
+    curve's bandwidth, so single-sample spikes of a weakly compressible solver do not count."""
+    dt = float(np.median(np.diff(t)))
+    k = max(1, int(round(width / dt)))
+    return np.convolve(y, np.ones(k) / k, mode="same")
+
+
+def dambreak_metrics(run_dir, H: float = 0.6, g: float = 9.81, rho: float = 1000.0) -> dict:
+    """Buchner dam-break figures, simulated and experimental, in t sqrt(g/H), p/(rho g H)."""
+    d = load_probe_csv(Path(run_dir) / "probes/pressure.csv")
+    T = d["time"] * np.sqrt(g / H)  # the P2 peak is taken before the breaker's re-entry (T = 6)
+    p1, p2 = d["P1"] / (rho * g * H), d["P2"] / (rho * g * H)
+    e1, e2 = load("buchner2002_P1.csv"), load("buchner2002_P2.csv")
+
+    def arrival(t, p, level=0.1):
+        return float(t[np.argmax(p > level)])
+
+    out = {
+        "arrival_sim": arrival(T, p1), "arrival_exp": arrival(e1["time"], e1["P1"]),
+        "plateau_sim": window_mean(T, p1, 2.7, 3.0),
+        "plateau_exp": window_mean(e1["time"], e1["P1"], 2.7, 3.0),
+        "late_sim": window_mean(T, p1, 3.5, 5.0),
+        "late_exp": window_mean(e1["time"], e1["P1"], 3.5, 5.0),
+        "p2_peak_sim": float(smooth(T, p2)[(T > 4.0) & (T < 6.0)].max()),
+        "p2_peak_exp": float(e2["P2"].max()),
+    }
+    late = (T > 5.3) & (T < 6.8)
+    if late.any():
+        k = np.argmax(np.where(late, p1, -np.inf))
+        out["second_peak_sim"], out["second_peak_T_sim"] = float(p1[k]), float(T[k])
+    return out
+
+
+def surge_front_error(run_dir, a: float, g: float = 9.81, t_range=(1.0, 2.5)) -> dict:
+    """Relative error of the front x/a against Martin & Moyce over T in t_range."""
+    d = load_probe_csv(Path(run_dir) / "probes/front.csv")
+    T, Z = d["time"] * np.sqrt(g / a), d["front"] / a
+    ref = load("martin_moyce1952_square.csv")
+    sel = (ref["T"] >= t_range[0]) & (ref["T"] <= t_range[1])
+    z_sim = np.interp(ref["T"][sel], T, Z)
+    rel = (z_sim - ref["Z"][sel]) / ref["Z"][sel]
+    return {"T": ref["T"][sel], "Z_exp": ref["Z"][sel], "Z_sim": z_sim,
+            "max_rel_error": float(np.abs(rel).max()), "mean_rel_error": float(rel.mean())}
