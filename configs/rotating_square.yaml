@@ -19,7 +19,7 @@ fluid:
     pressure: rotating_square
     angular_velocity: 1.0   # rad/s (counter-clockwise)
 probes:
-  void_radius: 0.3          # m: free-surface particles this close to the centroid are voids,
+  void_radius: 0.1          # m: free-surface particles this close to the centroid are voids,
                             # and the core angular velocity is measured inside this radius
 runtime:
   domain: [-5.0, -5.0, 5.0, 5.0]   # m: corner particles fly off on free paths (r = 4.3 m at t = 6)

@@ -78,7 +78,7 @@ def test_resume_after_kill_is_bit_identical(full_run, tmp_path):
 
 def test_particles_leaving_the_domain_stop_the_run_with_a_message(tmp_path):
     res = simulate(tmp_path, "--end-time", "2", "--set",
-                   "runtime.domain=[-0.5, -0.5, 1.5, 0.9]", "--set", "fluid.0.velocity=[0, 5]")
+                   "runtime.domain=[-0.5, -0.5, 1.5, 0.9]", "--set", "physics.gravity=[0, 30]")
     assert res.returncode == 3
     assert "left the domain" in res.stderr and "t = " in res.stderr and "particle" in res.stderr
     assert "Traceback" not in res.stderr

@@ -1,0 +1,68 @@
+"""Particle-steps per second of the full delta+ RK4 step (neighbour search, ghosts, RHS, shifting).
+
+python benchmarks/particles_per_second.py [--arch cpu] [--sizes 10000,40000,160000] [--steps N]
+                                          [--json PATH]
+Runs the Buchner dam break scaled to about each particle count, warms up (compiles), then times
+`steps` full steps. Prints a table; writes a JSON list of records.
+"""
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--arch", default="cpu")
+    ap.add_argument("--precision", default="f64", choices=("f32", "f64"))
+    ap.add_argument("--sizes", default="10000,40000,160000")
+    ap.add_argument("--steps", type=int, default=50)
+    ap.add_argument("--warmup", type=int, default=5)
+    ap.add_argument("--json", default=None)
+    a = ap.parse_args(argv)
+
+    from taichi_sph import case as case_mod
+    from taichi_sph import runtime
+    from taichi_sph.config import load_case
+
+    t0 = time.perf_counter()
+    info = runtime.init(a.arch, a.precision)
+    from taichi_sph.solver import Solver
+
+    records = []
+    for target in [int(s) for s in a.sizes.split(",")]:
+        # fluid 2H x H: n_fluid = 2 (H/dx)^2, plus ~ 4 layers of tank walls
+        res = math.sqrt(target / 2.0) * 0.93
+        cfg = load_case(ROOT / "configs/dambreak_buchner.yaml",
+                        [f"resolution.h_over_dx={res:.3f}"])
+        solver = Solver(case_mod.build(cfg), info["precision"])
+        c0 = time.perf_counter()
+        for _ in range(a.warmup):
+            solver.step()
+        solver.ps.n.to_numpy()  # sync
+        compile_s = time.perf_counter() - c0
+        w0 = time.perf_counter()
+        for _ in range(a.steps):
+            solver.step()
+        solver.ps.n.to_numpy()
+        wall = time.perf_counter() - w0
+        n = solver.case.counts["total"]
+        rec = {"particles": n, "fluid": solver.case.counts["fluid"], "steps": a.steps,
+               "wall_s": wall, "particle_steps_per_s": n * a.steps / wall,
+               "compile_s": compile_s, "arch": info["arch"], "precision": info["precision"]}
+        records.append(rec)
+        print(f"{n:9d} particles  {a.steps} steps  {wall:8.2f} s  "
+              f"{rec['particle_steps_per_s']:10.3g} particle-steps/s  (warm-up {compile_s:.1f} s)",
+              flush=True)
+    print(f"total {time.perf_counter() - t0:.1f} s on {info['arch']} ({info['precision']})")
+    if a.json:
+        Path(a.json).write_text(json.dumps(records, indent=2) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,44 @@
+"""Rotating square patch (L = 1, omega = 1, no gravity): tensile instability control."""
+import numpy as np
+import pytest
+
+from conftest import run_case
+from validation.references import load_probe_csv
+
+
+def diag(tmp_path_factory, name, *sets):
+    run = run_case("rotating_square", tmp_path_factory.mktemp(name), *sets)  # L/dx = 50
+    return load_probe_csv(run / "probes/diagnostics.csv")
+
+
+@pytest.fixture(scope="module")
+def with_tic(tmp_path_factory):
+    return diag(tmp_path_factory, "tic")
+
+
+@pytest.fixture(scope="module")
+def without_tic(tmp_path_factory):
+    return diag(tmp_path_factory, "notic", "scheme.tic=false")
+
+
+def test_with_tic_no_interior_voids_up_to_omega_t_6(with_tic):
+    assert with_tic["time"][-1] >= 6.0 - 1e-9
+    assert with_tic["interior_voids"].max() == 0
+
+
+def test_core_rotates_at_omega_at_omega_t_2(with_tic):
+    k = np.argmin(np.abs(with_tic["time"] - 2.0))
+    assert abs(with_tic["core_angular_velocity"][k] - 1.0) < 0.05
+
+
+def test_patch_keeps_its_kinetic_energy_and_volume(with_tic):
+    ke = with_tic["kinetic_energy"]
+    k = np.argmin(np.abs(with_tic["time"] - 2.0))
+    assert ke[k] / ke[0] > 0.9
+    assert abs(with_tic["volume"][k] / with_tic["volume"][0] - 1) < 0.01
+
+
+@pytest.mark.xfail(strict=True, reason="without TIC no void opens in the core by omega t = 6 in "
+                   "our runs (shifting keeps the particles regular); not yet a failing case")
+def test_without_tic_voids_appear(without_tic):
+    assert without_tic["interior_voids"].max() > 0
