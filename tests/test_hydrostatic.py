@@ -54,5 +54,7 @@ def test_bottom_pressure_does_not_drift(run):
     early = d["bottom"][(T > 2) & (T < 4)].mean()
     late = d["bottom"][T > 18].mean()
     assert abs(late / early - 1.0) < 0.01, (early, late)
-    # and it is the hydrostatic value at the first fluid layer's height (Shepard at the wall)
-    assert abs(late - RHO * G * H) / (RHO * G * H) < 0.04
+    # A probe on the wall face averages the fluid on one side only (Shepard): it reads the
+    # hydrostatic pressure about one dx inside the fluid.
+    dx = H / 20
+    assert abs(late - RHO * G * (H - dx)) / (RHO * G * H) < 0.02, late
