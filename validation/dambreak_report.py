@@ -1,0 +1,84 @@
+"""Dam-break validation report: runs the Buchner and square-column cases at a resolution and
+writes plots (PNG) of simulated vs experimental P1/P2 and surge front, and a table of errors.
+
+python validation/dambreak_report.py [--resolution 80] [--out validation/out] [--arch cpu]
+"""
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from validation import references as R  # noqa: E402
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--resolution", type=float, default=80)
+    ap.add_argument("--out", default=str(ROOT / "validation/out"))
+    ap.add_argument("--arch", default="cpu")
+    ap.add_argument("--skip-run", action="store_true", help="reuse existing run directories")
+    a = ap.parse_args(argv)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from taichi_sph.simulate import main as simulate
+
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    tag = f"{a.resolution:g}"
+    runs = {}
+    for case in ("dambreak_buchner", "dambreak_square"):
+        runs[case] = out / f"{case}_{tag}"
+        if not a.skip_run:
+            rc = simulate([str(ROOT / f"configs/{case}.yaml"), "--resolution", tag, "--out",
+                           str(runs[case]), "--arch", a.arch, "--quiet"])
+            if rc != 0:
+                return rc
+    m = R.dambreak_metrics(runs["dambreak_buchner"])
+    f = R.surge_front_error(runs["dambreak_square"], a=0.4)
+    d = R.load_probe_csv(runs["dambreak_buchner"] / "probes/pressure.csv")
+    T = d["time"] * np.sqrt(9.81 / 0.6)
+    fig, axs = plt.subplots(1, 3, figsize=(15, 4))
+    for ax, name in zip(axs[:2], ("P1", "P2")):
+        e = R.load(f"buchner2002_{name}.csv")
+        ax.plot(T, d[name] / (1000 * 9.81 * 0.6), lw=0.8, label=f"δ⁺-SPH H/Δx = {tag}")
+        ax.plot(e["time"], e[name], "k.", ms=3, label="Buchner (2002)")
+        ax.set_xlabel("t √(g/H)")
+        ax.set_ylabel("p / (ρ g H)")
+        ax.set_title(name)
+        ax.set_xlim(2, 7)
+        ax.legend()
+    ref = R.load("martin_moyce1952_square.csv")
+    fr = R.load_probe_csv(runs["dambreak_square"] / "probes/front.csv")
+    axs[2].plot(fr["time"] * np.sqrt(9.81 / 0.4), fr["front"] / 0.4, label=f"δ⁺-SPH H/Δx = {tag}")
+    axs[2].plot(ref["T"], ref["Z"], "k.", label="Martin & Moyce (1952)")
+    axs[2].set_xlabel("t √(g/a)")
+    axs[2].set_ylabel("x / a")
+    axs[2].legend()
+    fig.tight_layout()
+    fig.savefig(out / f"dambreak_{tag}.png", dpi=110)
+    table = {"resolution": a.resolution, **m, "front_max_rel_error": f["max_rel_error"],
+             "front_mean_rel_error": f["mean_rel_error"]}
+    (out / f"dambreak_{tag}.json").write_text(json.dumps(table, indent=2) + "\n")
+    lines = ["| figure | simulated | experiment | tolerance |", "|---|---|---|---|",
+             f"| P1 arrival t√(g/H) | {m['arrival_sim']:.3f} | {m['arrival_exp']:.3f} | ±0.15 |",
+             f"| P1 plateau 2.7–3.0 | {m['plateau_sim']:.3f} | {m['plateau_exp']:.3f} | ±0.08 |",
+             f"| P1 mean 3.5–5.0 | {m['late_sim']:.3f} | {m['late_exp']:.3f} | ±0.08 |",
+             f"| P2 peak (smoothed) | {m['p2_peak_sim']:.3f} | {m['p2_peak_exp']:.3f} | ±0.1 |",
+             f"| P1 second peak | {m.get('second_peak_sim', float('nan')):.3f} at "
+             f"{m.get('second_peak_T_sim', float('nan')):.2f} | 0.88 at 5.83 | report |",
+             f"| front max rel. error T∈[1,2.5] | {f['max_rel_error']:.3f} | | 0.10 |"]
+    (out / f"dambreak_{tag}.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
