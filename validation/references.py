@@ -9,21 +9,15 @@ DATA = Path(__file__).parent / "data"
 
 
 def load(name: str) -> dict[str, np.ndarray]:
-    """A reference CSV (comment lines '#', one header row) as {column: array}."""
-    lines = [ln for ln in (DATA / name).read_text().splitlines() if ln and not ln.startswith("#")]
-    header = [c.strip() for c in lines[0].split(",")]
-    rows = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
-    return {c: rows[:, k] for k, c in enumerate(header)}
+    """A reference CSV of validation/data (comment lines '#', one header row)."""
+    return load_probe_csv(DATA / name)
 
 
 def load_probe_csv(path) -> dict[str, np.ndarray]:
-    """A run's probes/<family>.csv as {column: array}."""
-    return load_abs(Path(path))
-
-
-def load_abs(path: Path) -> dict[str, np.ndarray]:
-    lines = [ln for ln in path.read_text().splitlines() if ln and not ln.startswith("#")]
-    header = lines[0].split(",")
+    """A CSV with '#' comments and one header row (e.g. a run's probes/<family>.csv) as
+    {column: array}."""
+    lines = [ln for ln in Path(path).read_text().splitlines() if ln and not ln.startswith("#")]
+    header = [c.strip() for c in lines[0].split(",")]
     rows = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
     return {c: rows[:, k] for k, c in enumerate(header)}
 
