@@ -20,11 +20,13 @@ class GhostBoundary:
             raise ValueError(f"at most {MAX_BODIES} wall bodies")
         self.ps, self.grid, self.motions, self.prm = particles, grid, motions, params
         self.moving = any(not m.is_fixed for m in motions)
+        self._placed = False
 
     def set_time(self, t: float) -> None:
         """Place every body at time t: displacement, velocity and acceleration per body."""
-        if not self.motions:
-            return
+        if not self.motions or (self._placed and not self.moving):
+            return  # fixed walls: placed once, no host-to-device copy per stage
+        self._placed = True
         dim = self.ps.dim
         disp = np.zeros((MAX_BODIES, dim))
         vel = np.zeros((MAX_BODIES, dim))

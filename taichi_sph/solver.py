@@ -167,7 +167,8 @@ class Simulation:
             self.csv["front"] = output.ProbeCSV(self.run_dir / "probes/front.csv", self.fronts.names)
         self.csv["diagnostics"] = output.ProbeCSV(self.run_dir / "probes/diagnostics.csv",
                                                   list(DIAGNOSTIC_COLUMNS))
-        self.progress = Progress(self.end_time, case.counts["total"], quiet=quiet)
+        self.progress = Progress(self.end_time, case.counts["total"],
+                                 interval=self.out_cfg["progress_interval"], quiet=quiet)
 
     # ------------------------------------------------------------------ schedule
     def _due(self, key: str, interval: float, t: float) -> bool:
