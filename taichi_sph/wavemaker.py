@@ -67,13 +67,17 @@ def linear_velocity_amplitude(height: float, period: float, depth: float, z: flo
     return 0.5 * height * w * math.cosh(k * (depth + z)) / math.sinh(k * depth)
 
 
-def linear_elevation(t, x_p, x: float, depth: float, g: float = 9.81, pad: float = 2.0):
+def linear_elevation(t, x_p, x: float, depth: float, g: float = 9.81, pad: float = 2.0,
+                     nu: float = 0.0):
     """Far-field linear elevation eta(x, t) produced by a sampled paddle record x_p(t).
 
     Each Fourier component of the stroke makes a progressive wave of height H = (H/S) S that
     travels at its own phase speed: eta_n = i (H/S)(k_n h) exp(-i k_n x) X_n (x_p = (S/2) sin wt
     gives eta = (H/2) cos(wt - kx)). Evanescent modes are left out (they decay within ~2h of
-    the paddle). The record is zero-padded `pad` times its length so nothing wraps around."""
+    the paddle). The record is zero-padded `pad` times its length so nothing wraps around.
+    nu > 0 [m^2/s] damps each component as a wave in a fluid of that kinematic viscosity,
+    a ~ exp(-2 nu k^2 x / c_g) (Lamb 1932, 348): the estimate of what SPH's artificial
+    viscosity (nu = alpha h c0 / (2 (d + 2))) takes from the waves on their way to x."""
     t = np.asarray(t, float)
     dt = t[1] - t[0]
     n = int(len(t) * (1 + pad))
@@ -88,7 +92,8 @@ def linear_elevation(t, x_p, x: float, depth: float, g: float = 9.81, pad: float
     cg = np.full_like(omega, math.sqrt(g * depth))
     cg[1:] = group_velocity(omega[1:], depth, g)
     spec[x / cg > pad * len(t) * dt] = 0.0
-    eta = np.fft.irfft(1j * transfer * np.exp(-1j * k * x) * spec, n)
+    damping = np.exp(-2.0 * nu * k * k * x / cg)
+    eta = np.fft.irfft(1j * transfer * damping * np.exp(-1j * k * x) * spec, n)
     return eta[: len(t)]
 
 

@@ -56,6 +56,13 @@ def test_regular_paddle_gives_the_target_wave_in_linear_theory():
     eta = wm.linear_elevation(t, x, 6.894, 0.5)
     sel = (t > 20) & (t < 30)
     assert abs(0.5 * (eta[sel].max() - eta[sel].min()) - 0.05) < 2e-4
+    # with an equivalent viscosity the steady wave keeps exp(-2 nu k^2 x / c_g) of its height
+    nu = 2e-3
+    k = float(wm.wavenumber(2 * np.pi / 1.5, 0.5))
+    cg = float(wm.group_velocity(2 * np.pi / 1.5, 0.5))
+    damped = wm.linear_elevation(t, x, 6.894, 0.5, nu=nu)
+    ratio = (damped[sel].max() - damped[sel].min()) / (eta[sel].max() - eta[sel].min())
+    assert abs(ratio - np.exp(-2 * nu * k * k * 6.894 / cg)) < 2e-3
 
 
 def test_madsen_second_order_stroke_is_small_and_positive_here():
