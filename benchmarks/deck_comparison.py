@@ -2,9 +2,10 @@
 the headline figures next to the paper's.
 
     python benchmarks/deck_comparison.py [--cases h065,h065:notic,h070,h070_hb07785,h070_hb07985]
-        [--resolution 25] [--out runs/deck_comparison] [--skip-run]
+        [--resolution 25] [--out runs/deck_comparison] [--skip-run] [--branch-at 15]
 
-A case name with ':notic' runs with --set scheme.tic=false (the classic delta-SPH). Pressures
+A case name with ':notic' runs with --set scheme.tic=false (the classic delta-SPH); with
+--branch-at T it shares the TIC-on run up to T and switches TIC off there. Pressures
 and forces pass through a transducer filter (moving average, --filter, default 20 ms). For
 every run, around the first slam (F_y above a quarter of its maximum, and the second after it):
 WG3 crest; BP1 maximum, minimum (suction), |min|/max and the time BP1 stays below -100 Pa; F_y
@@ -117,23 +118,43 @@ def main(argv=None) -> int:
     ap.add_argument("--end-time", help="override case.end_time")
     ap.add_argument("--out", default=str(ROOT / "runs" / "deck_comparison"))
     ap.add_argument("--skip-run", action="store_true")
+    ap.add_argument("--branch-at", type=float, metavar="T",
+                    help="run a case and its ':notic' variant together up to T [s] (before "
+                         "the first impact), then branch TIC off from there (simulate "
+                         "--branch-from): the same incoming wave, a quarter of the cost")
     ap.add_argument("--filter", type=float, default=0.02,
                     help="transducer moving-average window [s] for pressures and forces")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    runs, results = {}, {}
-    for name in [c.strip() for c in args.cases.split(",") if c.strip()]:
+    names = [c.strip() for c in args.cases.split(",") if c.strip()]
+
+    def run_dir(name: str) -> Path:
         case, _, variant = name.partition(":")
-        run = out / f"{case}{'_' + variant if variant else ''}_r{args.resolution}"
-        if not args.skip_run:
-            cmd = [sys.executable, "-m", "taichi_sph.simulate", str(ROOT / "configs" / f"{case}.yaml"),
-                   "--out", str(run), "--resolution", args.resolution, "--arch", args.arch, "--quiet"]
-            if variant == "notic":
-                cmd += ["--set", "scheme.tic=false"]
-            if args.end_time:
-                cmd += ["--end-time", args.end_time]
-            subprocess.run(cmd, check=True, cwd=ROOT)
+        return out / f"{case}{'_' + variant if variant else ''}_r{args.resolution}"
+
+    def simulate(name: str, *extra: str) -> None:
+        case, _, variant = name.partition(":")
+        cmd = [sys.executable, "-m", "taichi_sph.simulate", str(ROOT / "configs" / f"{case}.yaml"),
+               "--out", str(run_dir(name)), "--resolution", args.resolution, "--arch", args.arch,
+               "--quiet"]
+        if variant == "notic":
+            cmd += ["--set", "scheme.tic=false"]
+        if args.end_time:
+            cmd += ["--end-time", args.end_time]
+        subprocess.run(cmd + list(extra), check=True, cwd=ROOT)
+
+    runs, results = {}, {}
+    for name in names:
+        run = run_dir(name)
+        branched = args.branch_at is not None and f"{name}:notic" in names
+        if not args.skip_run and branched:  # the shared part once, then both branches
+            simulate(name, "--end-time", str(args.branch_at))
+            simulate(f"{name}:notic", "--branch-from", str(run))
+            simulate(name, "--resume")
+        elif not args.skip_run and not (args.branch_at is not None and name.endswith(":notic")
+                                        and name.partition(":")[0] in names):
+            simulate(name)
         if not (run / "probes/forces.csv").is_file():
             print(f"{name}: no run in {run}", file=sys.stderr)
             continue

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -118,3 +119,27 @@ def load_checkpoint(directory: Path) -> tuple[dict, dict] | None:
     with np.load(directory / meta["file"]) as data:
         arrays = {k: data[k] for k in data.files}
     return arrays, meta
+
+
+def branch_run(parent: Path, run_dir: Path) -> dict:
+    """Start run_dir from the latest checkpoint of the run in `parent`: copy that checkpoint,
+    the probe CSVs and the snapshots it lists, so the new run resumes from there and its
+    records start at t = 0. Anything already in run_dir's probes, snapshots and checkpoints is
+    removed. Returns the checkpoint's meta (t, steps, ...)."""
+    src = parent / "checkpoints" / "latest.json"
+    if not src.exists():
+        raise FileNotFoundError(f"{src} does not exist")
+    meta = json.loads(src.read_text())
+    for sub in ("probes", "snapshots", "checkpoints"):
+        d = run_dir / sub
+        d.mkdir(parents=True, exist_ok=True)
+        for old in d.iterdir():
+            if old.is_file():
+                old.unlink()
+    shutil.copy2(parent / "checkpoints" / meta["file"], run_dir / "checkpoints" / meta["file"])
+    shutil.copy2(src, run_dir / "checkpoints" / "latest.json")
+    for csv in (parent / "probes").glob("*.csv"):
+        shutil.copy2(csv, run_dir / "probes" / csv.name)
+    for _, name in meta["snapshots"]:
+        shutil.copy2(parent / "snapshots" / name, run_dir / "snapshots" / name)
+    return meta

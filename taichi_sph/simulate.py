@@ -29,6 +29,10 @@ def parse_args(argv=None):
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="override a case key, e.g. --set scheme.tic=false (repeatable)")
     ap.add_argument("--resume", action="store_true", help="continue from the last checkpoint")
+    ap.add_argument("--branch-from", metavar="RUN_DIR",
+                    help="start from the latest checkpoint of another run of the same case "
+                         "(only scheme, output, runtime and case.end_time may differ), e.g. "
+                         "TIC off from shortly before the impact")
     ap.add_argument("--quiet", action="store_true", help="no progress line")
     ap.add_argument("--live", action="store_true",
                     help="live particle view (Taichi GGUI: needs a display and Vulkan)")
@@ -48,13 +52,34 @@ def resolved_config(args) -> dict:
     return load_case(args.case, overrides)
 
 
-def _resume_differences(old: dict, new: dict) -> list[str]:
-    """Sections that differ between the checkpointed run and this one (end time excepted)."""
+def _resume_differences(old: dict, new: dict, free=()) -> list[str]:
+    """Sections that differ between the checkpointed run and this one (end time, the sections
+    in `free` and, when `free` is given, the case's name and description excepted)."""
     a, b = json.loads(json.dumps(old)), json.loads(json.dumps(new))
     for cfg in (a, b):
         cfg["case"].pop("end_time", None)
         cfg["output"].pop("dir", None)
+        if free:
+            cfg["case"].pop("name", None)
+            cfg["case"].pop("description", None)
+        for k in free:
+            cfg.pop(k, None)
     return [k for k in b if a.get(k) != b[k]]
+
+
+BRANCH_FREE = ("scheme", "output", "runtime")  # what a branch may change: not the particles
+
+
+def _changed_keys(old: dict, new: dict, prefix: str = "") -> dict:
+    """Dotted keys whose values differ: {key: [old, new]}."""
+    out = {}
+    for k in sorted(set(old) | set(new)):
+        a, b = old.get(k), new.get(k)
+        if isinstance(a, dict) and isinstance(b, dict):
+            out.update(_changed_keys(a, b, f"{prefix}{k}."))
+        elif a != b:
+            out[f"{prefix}{k}"] = [a, b]
+    return out
 
 
 def _versions() -> dict:
@@ -80,6 +105,32 @@ def main(argv=None) -> int:
     run_dir = Path(cfg["output"]["dir"] or f"runs/{cfg['case']['name']}")
     run_json = run_dir / "run.json"
     public_cfg = {k: v for k, v in cfg.items() if not k.startswith("_")}
+    branch = None
+    if args.branch_from:
+        if args.resume:
+            print("error: --branch-from and --resume exclude each other", file=sys.stderr)
+            return 2
+        parent = Path(args.branch_from)
+        parent_json = parent / "run.json"
+        if not parent_json.exists() or not (parent / "checkpoints/latest.json").exists():
+            print(f"error: --branch-from: {parent} holds no run with a checkpoint "
+                  f"(run.json and checkpoints/latest.json)", file=sys.stderr)
+            return 2
+        if parent.resolve() == run_dir.resolve():
+            print("error: --branch-from: the new run needs its own --out directory",
+                  file=sys.stderr)
+            return 2
+        parent_cfg = json.loads(parent_json.read_text())["config"]
+        diff = _resume_differences(parent_cfg, public_cfg, BRANCH_FREE)
+        if diff:
+            print(f"error: --branch-from: the case differs from {parent_json} in: "
+                  f"{', '.join(diff)} (only {', '.join(BRANCH_FREE)} and case.end_time may "
+                  f"change)", file=sys.stderr)
+            return 2
+        changed = _changed_keys({k: parent_cfg[k] for k in BRANCH_FREE},
+                                {k: public_cfg[k] for k in BRANCH_FREE})
+        changed.pop("output.dir", None)
+        branch = {"run": str(parent), "changed": changed}
     if args.resume:
         if not run_json.exists():
             print(f"error: --resume: {run_json} does not exist", file=sys.stderr)
@@ -112,10 +163,18 @@ def main(argv=None) -> int:
               "started": time.strftime("%Y-%m-%dT%H:%M:%S")}
     if args.resume and run_json.exists():
         record["previous"] = json.loads(run_json.read_text()).get("summary")
+        record["branched_from"] = json.loads(run_json.read_text()).get("branched_from")
+    if branch is not None:
+        meta = output.branch_run(Path(args.branch_from), run_dir)
+        branch.update(t=meta["t"], steps=meta["steps"])
+        record["branched_from"] = branch
+        print(f"branch of {branch['run']} at t = {meta['t']:.6g} s; changed: "
+              + (", ".join(f"{k} {v[0]} -> {v[1]}" for k, v in branch["changed"].items())
+                 or "nothing"), file=sys.stderr)
     t0 = time.perf_counter()
     try:
-        sim = Simulation(case, run_dir, info, resume=args.resume, quiet=args.quiet,
-                         live=args.live)
+        sim = Simulation(case, run_dir, info, resume=args.resume or branch is not None,
+                         quiet=args.quiet, live=args.live)
         record["dt"] = sim.solver.dt
         record["resumed_from"] = sim.resumed_from
         compile_and_setup = time.perf_counter() - t0

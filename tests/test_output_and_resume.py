@@ -85,3 +85,30 @@ def test_particles_leaving_the_domain_stop_the_run_with_a_message(tmp_path):
     info = json.loads((tmp_path / "run.json").read_text())
     assert info["status"] == "failed"
     assert list((tmp_path / "snapshots").glob("*.vtu"))  # the last good snapshot is kept
+
+
+def test_branch_from_a_checkpoint_continues_bit_identically_or_with_new_scheme(full_run,
+                                                                              tmp_path):
+    parent, same, other = tmp_path / "parent", tmp_path / "same", tmp_path / "other"
+    assert simulate(parent, "--end-time", "0.4").returncode == 0
+    t_branch = json.loads((parent / "checkpoints/latest.json").read_text())["t"]
+    assert t_branch > 0.35
+    # unchanged settings: the branch is the uninterrupted run
+    res = simulate(same, "--end-time", "0.8", "--branch-from", str(parent))
+    assert res.returncode == 0, res.stderr
+    assert (same / "probes/pressure.csv").read_text() == (full_run / "probes/pressure.csv").read_text()
+    # a scheme change takes effect from the branch time on and is recorded
+    res = simulate(other, "--end-time", "0.8", "--branch-from", str(parent),
+                   "--set", "scheme.delta=0.2")
+    assert res.returncode == 0, res.stderr
+    info = json.loads((other / "run.json").read_text())
+    assert info["branched_from"]["changed"] == {"scheme.delta": [0.1, 0.2]}
+    assert info["branched_from"]["t"] == t_branch
+    a = (full_run / "probes/pressure.csv").read_text().splitlines()
+    b = (other / "probes/pressure.csv").read_text().splitlines()
+    n_before = sum(1 for ln in a[1:] if float(ln.split(",")[0]) <= t_branch)
+    assert a[: n_before + 1] == b[: n_before + 1] and a[-1] != b[-1]
+    # the particles themselves may not change
+    res = simulate(tmp_path / "bad", "--end-time", "0.8", "--branch-from", str(parent),
+                   "--resolution", "12")
+    assert res.returncode == 2 and "resolution" in res.stderr and "Traceback" not in res.stderr
