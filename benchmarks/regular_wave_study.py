@@ -170,7 +170,21 @@ def table(results: dict) -> str:
         refl = r.get("reflection", {}).get("coefficient")
         rows.append(f"| {res} | {r.get('wg3_over_wg1', float('nan')):.3f} | {cell[0]} | {cell[1]} |"
                     f" {'-' if refl is None else f'{refl:.3f}'} |")
+    rows += ["", "Issue 3 acceptance (stated for H/dx = 50): WG1 height within 5 %, WG3/WG1 >= 0.93,"
+             " period within 1 % (every gauge), V1 u amplitude within 10 %."]
+    for res, r in results.items():
+        checks = acceptance(r)
+        rows.append(f"- H/dx = {res}: " + ", ".join(f"{k} {'passes' if v else 'fails'}"
+                                                    for k, v in checks.items()))
     return "\n".join(rows)
+
+
+def acceptance(r: dict) -> dict:
+    g, v = r["gauges"], r["velocity"]
+    return {"WG1 height": "WG1" in g and abs(g["WG1"]["height_error"]) <= 0.05,
+            "WG3/WG1": r.get("wg3_over_wg1", 0.0) >= 0.93,
+            "period": bool(g) and all(abs(q["period_error"]) <= 0.01 for q in g.values()),
+            "V1 amplitude": "V1" in v and abs(v["V1"]["error"]) <= 0.10}
 
 
 def main(argv=None) -> int:

@@ -52,22 +52,26 @@ def resolved_config(args) -> dict:
     return load_case(args.case, overrides)
 
 
+RESUME_FREE_RUNTIME = ("arch", "threads")  # where it runs, not what it computes
+BRANCH_FREE = ("scheme", "output", "runtime")  # what a branch may change: not the particles
+
+
 def _resume_differences(old: dict, new: dict, free=()) -> list[str]:
-    """Sections that differ between the checkpointed run and this one (end time, the sections
-    in `free` and, when `free` is given, the case's name and description excepted)."""
+    """Sections that differ between the checkpointed run and this one (end time, backend and
+    thread count, the sections in `free` and, when `free` is given, the case's name and
+    description excepted)."""
     a, b = json.loads(json.dumps(old)), json.loads(json.dumps(new))
     for cfg in (a, b):
         cfg["case"].pop("end_time", None)
         cfg["output"].pop("dir", None)
+        for k in RESUME_FREE_RUNTIME:
+            cfg["runtime"].pop(k, None)
         if free:
             cfg["case"].pop("name", None)
             cfg["case"].pop("description", None)
         for k in free:
             cfg.pop(k, None)
     return [k for k in b if a.get(k) != b[k]]
-
-
-BRANCH_FREE = ("scheme", "output", "runtime")  # what a branch may change: not the particles
 
 
 def _changed_keys(old: dict, new: dict, prefix: str = "") -> dict:
@@ -138,7 +142,8 @@ def main(argv=None) -> int:
         diff = _resume_differences(json.loads(run_json.read_text())["config"], public_cfg)
         if diff:
             print(f"error: --resume: the case differs from the run's run.json in: "
-                  f"{', '.join(diff)} (only case.end_time may change)", file=sys.stderr)
+                  f"{', '.join(diff)} (only case.end_time, runtime.arch and runtime.threads "
+                  f"may change)", file=sys.stderr)
             return 2
 
     from . import output, runtime

@@ -52,7 +52,7 @@ def test_run_directory_layout(full_run):
     assert not list(full_run.rglob("*.tmp*"))
 
 
-def test_resume_after_kill_is_bit_identical(full_run, tmp_path):
+def test_resume_after_kill_is_bit_identical_on_another_thread_count(full_run, tmp_path):
     proc = simulate(tmp_path, "--end-time", "0.8", wait=False)
     latest = tmp_path / "checkpoints/latest.json"
     deadline = time.time() + 240
@@ -64,7 +64,8 @@ def test_resume_after_kill_is_bit_identical(full_run, tmp_path):
         time.sleep(0.05)
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
-    res = simulate(tmp_path, "--end-time", "0.8", "--resume")
+    # resumed on one thread: the summation order does not depend on the thread count
+    res = simulate(tmp_path, "--end-time", "0.8", "--resume", "--set", "runtime.threads=1")
     assert res.returncode == 0, res.stderr
     a = (full_run / "probes/pressure.csv").read_text()
     b = (tmp_path / "probes/pressure.csv").read_text()
