@@ -70,7 +70,6 @@ def analyse(run: Path) -> dict:
     t_lin = np.arange(0.0, t[-1] + 20.0, 0.005)
     x_lin = sig.state(t_lin)[0]
     nu = equivalent_viscosity(run, cfg)
-    inside = t_lin <= t[-1]
     out = {"nu_equivalent": nu, "end_time": float(t[-1]), "gauges": {}}
     for gcfg in cfg["probes"]["gauges"]:
         name, x = gcfg["name"], gcfg["x"]
@@ -78,11 +77,15 @@ def analyse(run: Path) -> dict:
             continue
         lin = wm.linear_elevation(t_lin, x_lin, x, depth, g)
         visc = wm.linear_elevation(t_lin, x_lin, x, depth, g, nu=nu)
-        tl, al = crests(t_lin[inside], lin[inside])
+        tl, al = crests(t_lin, lin)
         if len(tl) == 0:
             continue
         k = int(np.argmax(al))
-        tv, av = crests(t_lin[inside], visc[inside])
+        if tl[k] > t[-1] - 0.25 * T_CHAR:  # the run stopped before the group passed here
+            out["gauges"][name] = {"x": x, "linear": [float(al[k]), float(tl[k])],
+                                   "beyond_run": True}
+            continue
+        tv, av = crests(t_lin, visc)
         kv = int(np.argmin(np.abs(tv - tl[k])))
         ts, as_ = crests(t, gauges[name])
         row = {"x": x, "linear": [float(al[k]), float(tl[k])],
@@ -144,6 +147,10 @@ def table(all_results: dict) -> str:
         for res, r in results.items():
             for name, q in r["gauges"].items():
                 cell = lambda v: f"{v[0]:.4f} @ {v[1]:.2f}" if v else "-"  # noqa: E731
+                if q.get("beyond_run"):
+                    rows.append(f"| {case} | {res} | {name} | {cell(q['linear'])} |"
+                                f" after the run's end ({r['end_time']:.2f} s) | | | | |")
+                    continue
                 err = (f"{100 * q['crest_error']:+.1f} % | {q['timing_error_s']:+.3f}"
                        if "crest_error" in q else "- | -")
                 rows.append(f"| {case} | {res} | {name} | {cell(q['linear'])} |"
