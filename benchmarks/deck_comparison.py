@@ -144,16 +144,18 @@ def main(argv=None) -> int:
             cmd += ["--end-time", args.end_time]
         subprocess.run(cmd + list(extra), check=True, cwd=ROOT)
 
+    # ':notic' variants that branch from their TIC-on case (run together with it)
+    branches = {f"{n}:notic" for n in names if args.branch_at is not None and f"{n}:notic" in names}
     runs, results = {}, {}
     for name in names:
         run = run_dir(name)
-        branched = args.branch_at is not None and f"{name}:notic" in names
-        if not args.skip_run and branched:  # the shared part once, then both branches
+        if args.skip_run or name in branches:
+            pass
+        elif f"{name}:notic" in branches:  # the shared part once, then both branches
             simulate(name, "--end-time", str(args.branch_at))
             simulate(f"{name}:notic", "--branch-from", str(run))
             simulate(name, "--resume")
-        elif not args.skip_run and not (args.branch_at is not None and name.endswith(":notic")
-                                        and name.partition(":")[0] in names):
+        else:
             simulate(name)
         if not (run / "probes/forces.csv").is_file():
             print(f"{name}: no run in {run}", file=sys.stderr)
