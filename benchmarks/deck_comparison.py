@@ -31,7 +31,9 @@ from viewer.plot import moving_average as transducer  # noqa: E402  (20 ms: a se
 
 PAPER = {  # NUMERICS 10 (paper's experiments and multiphase simulations)
     "h065": {"WG3 crest [m]": 0.19, "BP1 min [Pa]": -1600.0, "|BP1 min|/max": "> 1/3"},
-    "h070": {"Fy sign change [s]": 18.92, "V_G max [m3/m]": 0.022},  # clearance 0.0485 m
+    # clearance 0.0485 m; the lift lasts ~0.22 s: sign change 18.92 s after the ~18.7 s plunge
+    "h070": {"Fy sign change [s]": 18.92, "Fy sign change - first impact [s]": 0.22,
+             "V_G max [m3/m]": 0.022},
     "h070_hb07785": {"Fx max [N/m]": 900.0, "V_G max [m3/m]": 0.017},
     "h070_hb07985": {"V_G max [m3/m]": 0.014},
 }
@@ -61,6 +63,8 @@ def analyse(run: Path, window: float = 0.02) -> dict:
     run_neg = np.convolve(neg, np.ones(hold, int), mode="full")[hold - 1:]  # window from i on
     cand = np.nonzero(sel & (tf > tf[k]) & (run_neg >= hold))[0]
     out["Fy sign change [s]"] = float(tf[cand[0]]) if len(cand) else float("nan")
+    # our synthesised paddle record sets the absolute time; the lift's duration does not depend on it
+    out["Fy sign change - first impact [s]"] = out["Fy sign change [s]"] - t_imp
     later = sel & (tf > tf[k])
     out["Fy min (suction) [N/m]"] = float(fy[later].min()) if later.any() else float("nan")
     tp = p["time"]
