@@ -26,7 +26,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from validation.references import load_probe_csv  # noqa: E402
+from validation.references import load_probe_csv, run_wall_s  # noqa: E402
 from viewer.plot import moving_average as transducer  # noqa: E402  (20 ms: a sensor's response)
 
 PAPER = {  # NUMERICS 10 (paper's experiments and multiphase simulations)
@@ -89,7 +89,7 @@ def analyse(run: Path, window: float = 0.02) -> dict:
     out["free-surface particles under deck (max)"] = (
         int(r["under_deck_surface"][stage].max()) if stage.any() else 0)
     info = json.loads((run / "run.json").read_text())
-    out["wall time [s]"] = info.get("summary", {}).get("total_wall_s")
+    out["wall time [s]"] = run_wall_s(info.get("summary", {}))
     out["particles"] = info.get("particles", {}).get("total")
     return out
 

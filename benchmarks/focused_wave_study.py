@@ -31,7 +31,7 @@ sys.path.insert(0, str(ROOT))
 
 from taichi_sph import wavemaker as wm  # noqa: E402
 from taichi_sph.config import load_case  # noqa: E402
-from validation.references import load_probe_csv  # noqa: E402
+from validation.references import load_probe_csv, run_wall_s  # noqa: E402
 
 T_CHAR = 1.563  # s, the paper's characteristic period (4.2): crests are ~T apart
 CREST_TOL, TIME_TOL = 0.10, 0.05  # issue 3 acceptance at WG1: 10 % crest, 0.05 s timing
@@ -199,7 +199,7 @@ def main(argv=None) -> int:
             runs[res] = run
             results[res] = analyse(run)
             info = json.loads((run / "run.json").read_text())
-            results[res]["wall_s"] = info.get("summary", {}).get("total_wall_s")
+            results[res]["wall_s"] = run_wall_s(info.get("summary", {}))
             results[res]["particles"] = info.get("particles", {}).get("total")
         if results:
             all_results[name] = results

@@ -29,7 +29,7 @@ sys.path.insert(0, str(ROOT))
 
 from taichi_sph import wavemaker as wm  # noqa: E402
 from taichi_sph.config import load_case  # noqa: E402
-from validation.references import load_probe_csv  # noqa: E402
+from validation.references import load_probe_csv, run_wall_s  # noqa: E402
 
 CASE = ROOT / "configs" / "regular_h050.yaml"
 PERIODS = 5
@@ -210,7 +210,7 @@ def main(argv=None) -> int:
         runs[res] = run
         results[res] = analyse(run, cfg)
         info = json.loads((run / "run.json").read_text()) if (run / "run.json").is_file() else {}
-        results[res]["wall_s"] = info.get("summary", {}).get("total_wall_s")
+        results[res]["wall_s"] = run_wall_s(info.get("summary", {}))
         results[res]["steps"] = info.get("summary", {}).get("steps")
         results[res]["particles"] = info.get("particles")
     if not results:

@@ -167,8 +167,10 @@ def main(argv=None) -> int:
               "dx": case.dx, "h": case.h, "c0": c0, "u_ref": case.u_ref,
               "started": time.strftime("%Y-%m-%dT%H:%M:%S")}
     if args.resume and run_json.exists():
-        record["previous"] = json.loads(run_json.read_text()).get("summary")
-        record["branched_from"] = json.loads(run_json.read_text()).get("branched_from")
+        old = json.loads(run_json.read_text())
+        # a part killed before it finished left no summary: keep the last finished part's
+        record["previous"] = old.get("summary") or old.get("previous")
+        record["branched_from"] = old.get("branched_from")
     if branch is not None:
         meta = output.branch_run(Path(args.branch_from), run_dir)
         branch.update(t=meta["t"], steps=meta["steps"])
@@ -192,6 +194,9 @@ def main(argv=None) -> int:
               file=sys.stderr)
         return 3
     summary.update(setup_s=compile_and_setup, total_wall_s=time.perf_counter() - t0)
+    prev = record.get("previous") or {}  # a resumed run: add up the finished parts
+    summary["run_wall_s"] = prev.get("run_wall_s", prev.get("total_wall_s", 0.0)) + summary[
+        "total_wall_s"]
     record.update(status="complete", summary=summary)
     output.write_json(run_json, record)
     print(f"done: t = {summary['t_end']:.4g} s in {summary['steps']} steps, "

@@ -1,6 +1,7 @@
 """Run directory contents, failure reporting, and bit-identical resume after a kill."""
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -75,6 +76,18 @@ def test_resume_after_kill_is_bit_identical_on_another_thread_count(full_run, tm
         fb = meshio.read(sorted((tmp_path / "snapshots").glob("*.vtu"))[-1]).point_data[name]
         np.testing.assert_array_equal(fa, fb)
     assert json.loads((tmp_path / "run.json").read_text())["resumed_from"]["t"] >= 0.3
+
+
+def test_resumed_run_adds_up_the_wall_time_of_its_parts(full_run, tmp_path):
+    run = tmp_path / "run"
+    shutil.copytree(full_run, run)
+    first = json.loads((run / "run.json").read_text())["summary"]
+    res = simulate(run, "--end-time", "0.9", "--resume")
+    assert res.returncode == 0, res.stderr
+    info = json.loads((run / "run.json").read_text())
+    assert info["previous"] == first and info["resumed_from"]["t"] >= 0.8 - 1e-9
+    s = info["summary"]
+    assert s["run_wall_s"] == pytest.approx(first["total_wall_s"] + s["total_wall_s"])
 
 
 def test_particles_leaving_the_domain_stop_the_run_with_a_message(tmp_path):

@@ -22,6 +22,11 @@ def load_probe_csv(path) -> dict[str, np.ndarray]:
     return {c: rows[:, k] for k, c in enumerate(header)}
 
 
+def run_wall_s(summary: dict):
+    """A run's wall time from run.json's summary: all its finished --resume parts."""
+    return summary.get("run_wall_s", summary.get("total_wall_s"))  # older runs: the last part
+
+
 def window_mean(t, y, t0: float, t1: float) -> float:
     sel = (t >= t0) & (t <= t1)
     return float(np.mean(y[sel]))
