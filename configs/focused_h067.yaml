@@ -3,7 +3,7 @@
 # focused_h067_paddle.csv next to this file was synthesised by linear theory from the
 # wavemaker.focused parameters below (JONSWAP/NewWave amplitudes, 0.35-1.0 Hz, peak at the
 # paper's characteristic period T = 1.563 s), tuned with validation/focused_tuning.py so that the
-# linear crest at WG3 (x = 11.104 m) is 0.19 m and the crest passes the deck front (x = 12.757 m)
+# second-order (Stokes) crest at WG3 (x = 11.104 m) is 0.19 m and the crest passes the deck front (x = 12.757 m)
 # at t = 18.7 s; theoretical focus x = 12.45 m (paper). Regenerate it with
 #   python -m taichi_sph.wavemaker configs/focused_h067.yaml --source focused --dt 0.01 \
 #       --end-time 24 --out configs/focused_h067_paddle.csv
@@ -22,7 +22,7 @@ wavemaker:
   focused:                  # how the CSV was made (used by --source focused)
     focus_x: 12.45          # m, theoretical focus (paper 4.2)
     focus_time: 18.5394       # s, tuned: crest at x = 12.757 m at t = 18.7 s
-    crest: 0.199432             # m, tuned: linear crest 0.19 m at WG3
+    crest: 0.158358             # m, tuned: crest 0.19 m at WG3 to second order (linear 0.15 m)
     f_min: 0.35             # Hz
     f_max: 1.0              # Hz
     components: 40

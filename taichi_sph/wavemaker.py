@@ -53,6 +53,19 @@ def piston_transfer(kh):
     return 2.0 * th * th / (th + kh / np.cosh(np.minimum(kh, 350.0)) ** 2)
 
 
+def stokes_crest_coefficient(kh):
+    """G(kh) of the second-order (Stokes) crest: eta_crest = a + G k a^2 for a wave of linear
+    amplitude a, G = cosh kh (2 + cosh 2kh) / (4 sinh^3 kh) (1/2 in deep water)."""
+    kh = np.minimum(np.asarray(kh, dtype=float), 100.0)
+    return np.cosh(kh) * (2.0 + np.cosh(2 * kh)) / (4.0 * np.sinh(kh) ** 3)
+
+
+def linear_amplitude_for_crest(crest: float, k: float, depth: float) -> float:
+    """The linear amplitude a whose second-order crest a + G k a^2 equals `crest`."""
+    gk = float(stokes_crest_coefficient(k * depth)) * k
+    return (math.sqrt(1.0 + 4.0 * gk * crest) - 1.0) / (2.0 * gk)
+
+
 def group_velocity(omega, depth: float, g: float = 9.81):
     k = wavenumber(omega, depth, g)
     kh = k * depth

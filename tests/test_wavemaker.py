@@ -44,6 +44,19 @@ def test_transfer_function_limits_and_value():
     assert abs(wm.piston_transfer(x) - 2 * (math.cosh(2 * x) - 1) / (math.sinh(2 * x) + 2 * x)) < 1e-14
 
 
+def test_second_order_crest_coefficient_and_its_inverse():
+    # deep water: eta = a cos + (k a^2 / 2) cos 2theta (Stokes); the finite-depth form at kh = 1
+    assert abs(wm.stokes_crest_coefficient(60.0) - 0.5) < 1e-12
+    x = 1.0
+    g_ref = math.cosh(x) * (2 + math.cosh(2 * x)) / (4 * math.sinh(x) ** 3)
+    assert abs(wm.stokes_crest_coefficient(x) - g_ref) < 1e-14
+    # the linear amplitude whose second-order crest is 0.19 m in 0.65 m at the peak (T = 1.563 s)
+    k = float(wm.wavenumber(2 * math.pi / 1.563, 0.65))
+    a = wm.linear_amplitude_for_crest(0.19, k, 0.65)
+    assert abs(a + wm.stokes_crest_coefficient(k * 0.65) * k * a * a - 0.19) < 1e-12
+    assert 0.14 < a < 0.16
+
+
 def test_regular_paddle_gives_the_target_wave_in_linear_theory():
     sig = wm.RegularSignal(0.1, 1.5, 0.5, ramp=3.0)
     t = np.arange(0.0, 40.0, 0.01)
@@ -149,8 +162,9 @@ def test_cli_reports_a_bad_case_in_one_line(tmp_path):
     assert "wavemaker.source 'none'" in r.stderr
 
 
-def test_shipped_freak_wave_records_meet_their_linear_targets():
-    """WG3 linear crest 0.19 m, crest at the deck front at 18.7 s, for each depth."""
+def test_shipped_freak_wave_records_meet_their_targets():
+    """WG3 crest 0.19 m to second order at the spectral peak, crest at the deck front at 18.7 s,
+    for each depth."""
     sys.path.insert(0, str(ROOT / "validation"))
     import focused_tuning as ft
 
@@ -162,7 +176,9 @@ def test_shipped_freak_wave_records_meet_their_linear_targets():
         depth = cfg["case"]["reference_depth"]
         wg3 = wm.linear_elevation(t, x, 11.104, depth)
         deck = wm.linear_elevation(t, x, 12.757, depth)
-        assert abs(wg3.max() - 0.19) < 0.002, d
+        k_p = float(wm.wavenumber(2 * np.pi * cfg["wavemaker"]["focused"]["f_peak"], depth))
+        crest2 = wg3.max() + wm.stokes_crest_coefficient(k_p * depth) * k_p * wg3.max() ** 2
+        assert abs(crest2 - 0.19) < 0.002, d
         assert abs(t[np.argmax(deck)] - 18.7) < 0.02, d
 
 

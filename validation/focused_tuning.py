@@ -1,9 +1,15 @@
-"""Tune the freak-wave paddle records by linear theory (no SPH): issue 3, NUMERICS 9.
+"""Tune the freak-wave paddle records by wave theory (no SPH): issue 3, NUMERICS 9.
 
 For each configs/focused_hXXX.yaml the focused group's spectrum shape is fixed (its
 wavemaker.focused block); two numbers are tuned:
-- `crest` (linear crest amplitude A_f at the focus) so that the largest linear crest at WG3
-  (x = 11.104 m) is 0.19 m: eta is linear in A_f, so one rescaling is exact;
+- `crest` (linear crest amplitude A_f at the focus) so that the largest crest at WG3
+  (x = 11.104 m) is 0.19 m to second order: the measured 0.19 m (paper 4.2) is a nonlinear
+  crest, so the largest linear crest a at WG3 is set to the a whose Stokes second-order crest
+  a + G(k_p h) k_p a^2 at the spectral peak is 0.19 m (taichi_sph.wavemaker
+  .linear_amplitude_for_crest; a ~ 0.15 m, 79-80 % of 0.19 m). A record tuned to a *linear*
+  0.19 m (the first records shipped) is about 25 % too strong: in SPH its group broke at WG1 and
+  WG2, while the paper's wave stays unbroken until just before the deck. eta is linear in A_f, so
+  one rescaling is exact;
 - `focus_time` t_f so that the largest crest passes the deck front (x = 12.757 m) at t = 18.7 s:
   a shift of t_f shifts the whole group (up to the start-up taper), two passes converge.
 The linear elevation is computed from the sampled paddle record itself
@@ -27,7 +33,7 @@ from taichi_sph.config import load_case  # noqa: E402
 
 DEPTHS = ("065", "067", "070")
 X_WG3, X_DECK = 11.104, 12.757
-CREST_WG3, T_DECK = 0.19, 18.7  # m, s
+CREST_WG3, T_DECK = 0.19, 18.7  # m (second-order crest), s
 DT, T_RECORD = 0.01, 24.0  # s: the shipped CSV's sampling and length
 
 
@@ -50,12 +56,16 @@ def tune(case: Path):
     cfg = load_case(case)
     wm, depth = cfg["wavemaker"], cfg["case"]["reference_depth"]
     f = wm["focused"]
+    k_p = float(wavemaker.wavenumber(2 * np.pi * f["f_peak"], depth))
+    target = wavemaker.linear_amplitude_for_crest(CREST_WG3, k_p, depth)
     for _ in range(3):
         _, c = linear_crests(wm, depth)
-        f["crest"] *= CREST_WG3 / c["WG3"][0]
+        f["crest"] *= target / c["WG3"][0]
         f["focus_time"] += T_DECK - c["DECK"][1]
     f["crest"], f["focus_time"] = round(f["crest"], 6), round(f["focus_time"], 4)
     sig, c = linear_crests(wm, depth)
+    c["WG3_second_order"] = (c["WG3"][0] + float(wavemaker.stokes_crest_coefficient(k_p * depth))
+                             * k_p * c["WG3"][0] ** 2, c["WG3"][1])
     return cfg, sig, c
 
 
@@ -64,7 +74,8 @@ def main(argv=None) -> int:
     ap.add_argument("--check", action="store_true", help="verify the shipped files only")
     args = ap.parse_args(argv)
     rows = ["| depth H [m] | A_f [m] | t_f [s] | max stroke [m] | WG1 crest [m] @ t [s] |"
-            " WG3 crest [m] @ t [s] | deck crest [m] @ t [s] |", "|" + "---|" * 7]
+            " WG3 crest [m] @ t [s] | WG3 2nd-order crest [m] | deck crest [m] @ t [s] |",
+            "|" + "---|" * 8]
     ok = True
     for d in DEPTHS:
         case = ROOT / "configs" / f"focused_h{d}.yaml"
@@ -73,7 +84,8 @@ def main(argv=None) -> int:
         stroke = sig.stroke(T_RECORD)
         rows.append(f"| {cfg['case']['reference_depth']:.2f} | {f['crest']:.4f} |"
                     f" {f['focus_time']:.3f} | {stroke:.4f} |"
-                    + "".join(f" {c[k][0]:.4f} @ {c[k][1]:.2f} |" for k in ("WG1", "WG3", "DECK")))
+                    + "".join(f" {c[k][0]:.4f} @ {c[k][1]:.2f} |" for k in ("WG1", "WG3"))
+                    + f" {c['WG3_second_order'][0]:.4f} | {c['DECK'][0]:.4f} @ {c['DECK'][1]:.2f} |")
         if args.check:
             shipped = load_case(case)["wavemaker"]["focused"]
             same = (abs(shipped["crest"] - f["crest"]) < 1e-5
@@ -95,11 +107,12 @@ def main(argv=None) -> int:
     print(table)
     if not args.check:
         (ROOT / "validation" / "focused_tuning.md").write_text(
-            "# Freak-wave paddle records: linear tuning\n\n"
+            "# Freak-wave paddle records: tuning by wave theory\n\n"
             "Written by `python validation/focused_tuning.py` (see its docstring). Targets:"
-            f" linear crest {CREST_WG3} m at WG3 (x = {X_WG3} m), crest at the deck front"
-            f" (x = {X_DECK} m) at t = {T_DECK} s. Linear elevations from the sampled paddle"
-            " records (far field, evanescent modes left out).\n\n" + table + "\n")
+            f" crest {CREST_WG3} m at WG3 (x = {X_WG3} m) to second order (Stokes, at the"
+            f" spectral peak), largest crest at the deck front (x = {X_DECK} m) at t = {T_DECK}"
+            " s. Crests and times are linear, from the sampled paddle records (far field,"
+            " evanescent modes left out), except the second-order column.\n\n" + table + "\n")
     return 0 if ok else 1
 
 
