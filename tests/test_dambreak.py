@@ -3,7 +3,9 @@
 Tolerances from the issue, in t sqrt(g/H) and p/(rho g H). The first-impact plateau is not yet
 within tolerance at this resolution (the run-up film is one or two particles thick, so P1 rises
 over 0.4 instead of jumping) and the P2 peak is over-predicted; both checks are expected
-failures (strict: they turn red the day they pass) until the scheme gets them right.
+failures (strict: they turn red the day they pass) until the scheme gets them right. The
+plateau depends steeply on height (2.7-3.0 mean 1.46 at y = 0.03 m, 0.37 at 0.115 m, 0.085 at
+0.151-0.160 m, measured at H/dx = 40): the free-slip front is a thin wedge (README, validation).
 """
 import numpy as np
 import pytest
