@@ -136,6 +136,9 @@ ABSORBER = Section({
     "name": Key("absorber", "-", "region name", "str"),
     "box": Key(_REQUIRED, "m", "[x0, y0, x1, y1] of the region", "box"),
     "alpha": Key(0.6, "-", "artificial viscosity coefficient inside (NUMERICS 6)", min=0.0),
+    "nu": Key(None, "m^2/s", "kinematic viscosity inside instead of alpha: alpha = 2 (d + 2) nu /"
+              " (h c_w), the same absorption at every resolution (null: use alpha)",
+              nullable=True, min=0.0, open_min=True),
     "delta": Key(None, "-", "density diffusion coefficient inside (default: scheme.delta)",
                  nullable=True, min=0.0),
     "ramp": Key("none", "-", "direction along which alpha (and delta) rise from the scheme's values"

@@ -5,6 +5,9 @@ sponge layer under the deck. Inside a region a particle uses
     alpha_i = alpha + s (alpha_r - alpha),  delta_i = delta + s (delta_r - delta),
 with s = 1, or, with a ramp, a smoothstep of the distance from the edge the ramp starts at over
 `ramp_length` (a sudden jump of alpha reflects waves). Overlapping regions take the largest.
+A region may give a kinematic viscosity `nu` [m^2/s] instead of alpha: the artificial viscosity
+is nu = alpha h c0 / (2 (d + 2)) (NUMERICS 2), so a fixed alpha damps half as much at twice the
+resolution, while a fixed nu absorbs the same waves at every resolution.
 """
 
 import numpy as np
@@ -13,9 +16,19 @@ import taichi as ti
 RAMPS = {"none": (-1, 1.0), "+x": (0, 1.0), "-x": (0, -1.0), "+y": (1, 1.0), "-y": (1, -1.0)}
 
 
+def region_alpha(region: dict, dim: int, h: float, c0: float) -> float:
+    """The region's alpha: its `alpha`, or the alpha that gives its `nu` (water's c0)."""
+    if region.get("nu") is None:
+        return region["alpha"]
+    return 2.0 * (dim + 2) * region["nu"] / (h * c0)
+
+
 @ti.data_oriented
 class DampingRegions:
-    def __init__(self, dim: int, real, regions: list[dict], alpha: float, delta: float):
+    def __init__(self, dim: int, real, regions: list[dict], alpha: float, delta: float,
+                 h: float, c0: float):
+        regions = [dict(r, alpha=region_alpha(r, dim, h, c0)) for r in regions]
+        self.alphas = [r["alpha"] for r in regions]
         self.dim, self.count = dim, len(regions)
         n = max(1, self.count)
         self.lo = ti.Vector.field(dim, ti.f64, n)

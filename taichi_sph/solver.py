@@ -57,7 +57,7 @@ class Solver:
         self.grid = CellGrid(self.ps, case.domain_lo, case.domain_hi, 2.0 * case.h)
         self.boundary = GhostBoundary(self.ps, self.grid, case.motions, self.prm)
         self.damping = DampingRegions(case.dim, self.ps.real, cfg["absorbers"], sch["alpha"],
-                                      sch["delta"])
+                                      sch["delta"], case.h, case.phases[0]["c0"])
         self.scheme = DeltaPlusScheme(self.ps, self.grid, self.prm, self.damping)
         self.free_surface = FreeSurface(self.ps, self.grid, self.prm)
         self.shifting = Shifting(self.ps)

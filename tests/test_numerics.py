@@ -109,7 +109,7 @@ def test_damping_region_ramps_alpha_and_delta_and_leaves_the_rest_alone(taichi_c
                 "ramp_length": 2.0},
                {"box": [0.0, 0.0, 1.0, 0.1], "alpha": 0.3, "delta": 0.5, "ramp": "none",
                 "ramp_length": 0.0}]
-    damp = DampingRegions(2, ti.f64, regions, 0.02, 0.1)
+    damp = DampingRegions(2, ti.f64, regions, 0.02, 0.1, 0.02, 22.1)
     xs = np.array([[5.0, 0.5], [10.0, 0.5], [11.0, 0.5], [12.0, 0.5], [15.0, 0.5], [0.5, 0.05],
                    [0.5, 0.2]])
     pts = ti.Vector.field(2, ti.f64, len(xs))
@@ -128,3 +128,18 @@ def test_damping_region_ramps_alpha_and_delta_and_leaves_the_rest_alone(taichi_c
     np.testing.assert_allclose(a, [0.02, 0.02, 0.02 + 0.5 * 0.58, 0.6, 0.6, 0.3, 0.02], atol=1e-12)
     np.testing.assert_allclose(d, [0.1, 0.1, 0.1, 0.1, 0.1, 0.5, 0.1], atol=1e-12)
     assert damp.alpha_max == 0.6
+
+
+def test_absorber_given_as_a_viscosity_keeps_nu_at_every_resolution():
+    """nu = alpha h c0 / (2 (d + 2)): a region with `nu` gets the alpha that gives it, so halving
+    h doubles alpha, while a region with `alpha` keeps it (and its nu halves)."""
+    from taichi_sph.damping import region_alpha
+
+    by_nu = {"alpha": 0.6, "nu": 0.05}
+    by_alpha = {"alpha": 0.6, "nu": None}
+    c0 = 22.15
+    for h in (0.04, 0.02, 0.01):
+        a = region_alpha(by_nu, 2, h, c0)
+        assert abs(a * h * c0 / 8.0 - 0.05) < 1e-15
+        assert region_alpha(by_alpha, 2, h, c0) == 0.6
+    assert abs(region_alpha(by_nu, 3, 0.02, c0) * 0.02 * c0 / 10.0 - 0.05) < 1e-15
