@@ -7,8 +7,9 @@ the headline figures next to the paper's.
 A case name with ':notic' runs with --set scheme.tic=false (the classic delta-SPH); with
 --branch-at T it shares the TIC-on run up to T and switches TIC off there. Pressures
 and forces pass through a transducer filter (moving average, --filter, default 20 ms). For
-every run, around the first slam (F_y above a quarter of its maximum, and the second after it):
-WG3 crest; BP1 maximum, minimum (suction), |min|/max and the time BP1 stays below -100 Pa; F_y
+every run, around the slam (from when F_y first exceeds --impact-load, default 100 N/m: a 2 cm
+head over the 0.5 m deck; and the second after it):
+WG3 crest; BP1 maximum (the impact pulse, first 0.3 s), minimum after it (suction), |min|/max and the time BP1 stays below -100 Pa; F_y
 maximum, the time it changes sign from lift to suction, its minimum; F_x maximum; green-water
 maximum V_G; the water particles in the 0.1 m under the deck 0.3-0.8 s after the impact (water
 that stays attached vs detaches) and the free-surface particles among them (voids). Writes
@@ -32,14 +33,14 @@ from viewer.plot import moving_average as transducer  # noqa: E402  (20 ms: a se
 PAPER = {  # NUMERICS 10 (paper's experiments and multiphase simulations)
     "h065": {"WG3 crest [m]": 0.19, "BP1 min [Pa]": -1600.0, "|BP1 min|/max": "> 1/3"},
     # clearance 0.0485 m; the lift lasts ~0.22 s: sign change 18.92 s after the ~18.7 s plunge
-    "h070": {"Fy sign change [s]": 18.92, "Fy sign change - first impact [s]": 0.22,
+    "h070": {"Fy sign change [s]": 18.92, "Fy sign change - impact [s]": 0.22,
              "V_G max [m3/m]": 0.022},
     "h070_hb07785": {"Fx max [N/m]": 900.0, "V_G max [m3/m]": 0.017},
     "h070_hb07985": {"V_G max [m3/m]": 0.014},
 }
 
 
-def analyse(run: Path, window: float = 0.02) -> dict:
+def analyse(run: Path, window: float = 0.02, impact_load: float = 100.0) -> dict:
     g = load_probe_csv(run / "probes/gauges.csv")
     p = load_probe_csv(run / "probes/pressure.csv")
     f = load_probe_csv(run / "probes/forces.csv")
@@ -50,10 +51,12 @@ def analyse(run: Path, window: float = 0.02) -> dict:
     tf = f["time"]
     fy = transducer(tf, f["platform_Fy"], window)
     fx = transducer(tf, f["platform_Fx"], window)
-    hit = np.nonzero(fy > 0.05 * fy.max())[0]  # first real load on the deck
+    # the slam: F_y first above `impact_load` (a wave of the group's front may touch the deck
+    # seconds earlier with a few tens of N/m; a fraction of the maximum would depend on spikes)
+    hit = np.nonzero(fy > impact_load)[0]
     t_imp = float(tf[hit[0]]) if len(hit) else float("nan")
-    out["first impact [s]"] = t_imp
-    sel = (tf >= t_imp) & (tf <= t_imp + 1.0)  # impact and suction stage of the first slam
+    out["impact [s]"] = t_imp
+    sel = (tf >= t_imp) & (tf <= t_imp + 1.0)  # impact and suction stage of the slam
     lift = (tf >= t_imp) & (tf <= t_imp + 0.3)
     k = int(np.argmax(np.where(lift, fy, -np.inf)))
     out["Fy max (lift) [N/m]"] = float(fy[k])
@@ -64,13 +67,14 @@ def analyse(run: Path, window: float = 0.02) -> dict:
     cand = np.nonzero(sel & (tf > tf[k]) & (run_neg >= hold))[0]
     out["Fy sign change [s]"] = float(tf[cand[0]]) if len(cand) else float("nan")
     # our synthesised paddle record sets the absolute time; the lift's duration does not depend on it
-    out["Fy sign change - first impact [s]"] = out["Fy sign change [s]"] - t_imp
+    out["Fy sign change - impact [s]"] = out["Fy sign change [s]"] - t_imp
     later = sel & (tf > tf[k])
     out["Fy min (suction) [N/m]"] = float(fy[later].min()) if later.any() else float("nan")
     tp = p["time"]
     bp1 = transducer(tp, p["BP1"], window)
     ps = (tp >= t_imp - 0.05) & (tp <= t_imp + 1.0)
-    kb = int(np.argmax(np.where(ps, bp1, -np.inf)))
+    pulse = (tp >= t_imp - 0.05) & (tp <= t_imp + 0.3)  # the impact pulse, as for the lift
+    kb = int(np.argmax(np.where(pulse, bp1, -np.inf)))
     out["BP1 max [Pa]"] = float(bp1[kb])
     after = ps & (tp > tp[kb])
     out["BP1 min [Pa]"] = float(bp1[after].min()) if after.any() else float("nan")
@@ -128,6 +132,8 @@ def main(argv=None) -> int:
                          "--branch-from): the same incoming wave, a quarter of the cost")
     ap.add_argument("--filter", type=float, default=0.02,
                     help="transducer moving-average window [s] for pressures and forces")
+    ap.add_argument("--impact-load", type=float, default=100.0,
+                    help="F_y [N/m] (filtered) that marks the slam; smaller touches are ignored")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -165,7 +171,7 @@ def main(argv=None) -> int:
             print(f"{name}: no run in {run}", file=sys.stderr)
             continue
         runs[name] = run
-        results[name] = analyse(run, args.filter)
+        results[name] = analyse(run, args.filter, args.impact_load)
     if not results:
         return 1
     keys = list(next(iter(results.values())))
