@@ -1,0 +1,53 @@
+"""The deck comparison's slam figures on a constructed record with known answers."""
+import importlib.util
+import json
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def load_script():
+    spec = importlib.util.spec_from_file_location("deck_comparison",
+                                                  ROOT / "benchmarks" / "deck_comparison.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def write_csv(path: Path, t, **cols) -> None:
+    lines = ["time," + ",".join(cols)]
+    lines += [",".join(f"{v:.9g}" for v in (ti, *(c[k] for c in cols.values())))
+              for k, ti in enumerate(t)]
+    path.write_text("\n".join(lines) + "\n")
+
+
+def test_slam_is_the_first_load_above_the_threshold_not_an_early_touch_or_a_spike(tmp_path):
+    t = np.round(np.arange(0.0, 3.0, 0.001), 6)
+    bump = lambda t0, t1, a: np.where((t >= t0) & (t < t1), a * np.sin(np.pi * (t - t0) / (t1 - t0)), 0.0)  # noqa: E731
+    # a 40 N/m touch at 0.5 s, the slam (lift 300 N/m from 1.0 s, then 0.4 s of -200 N/m suction)
+    # and a one-sample 3 kN/m spike in the suction stage
+    fy = bump(0.5, 0.8, 40.0) + bump(1.0, 1.2, 300.0) - bump(1.2, 1.6, 200.0)
+    fy[t == 1.5] = 3000.0
+    bp1 = bump(1.0, 1.2, 1500.0) - bump(1.2, 1.6, 800.0)
+    probes = tmp_path / "probes"
+    probes.mkdir()
+    write_csv(probes / "forces.csv", t, platform_Fx=bump(0.95, 1.15, 90.0), platform_Fy=fy)
+    write_csv(probes / "pressure.csv", t, BP1=bp1)
+    write_csv(probes / "gauges.csv", t, WG3=bump(0.2, 0.6, 0.15))
+    write_csv(probes / "green_water.csv", t, V_G=bump(1.1, 1.5, 0.004))
+    write_csv(probes / "regions.csv", t, under_deck_particles=np.full_like(t, 30.0),
+              under_deck_surface=np.full_like(t, 2.0))
+    (tmp_path / "run.json").write_text(json.dumps({"summary": {"run_wall_s": 12.0},
+                                                   "particles": {"total": 100}}))
+    r = load_script().analyse(tmp_path, window=0.0)
+    assert abs(r["impact [s]"] - (1.0 + 0.2 * np.arcsin(100.0 / 300.0) / np.pi)) < 0.002
+    assert abs(r["Fy max (lift) [N/m]"] - 300.0) < 1.0
+    assert abs(r["Fy sign change [s]"] - 1.2) < 0.01
+    assert abs(r["BP1 max [Pa]"] - 1500.0) < 5.0 and abs(r["BP1 min [Pa]"] + 800.0) < 5.0
+    # below -100 Pa while 800 sin(pi s) > 100 over the 0.4 s suction stage
+    expect = 0.4 * (1.0 - 2.0 * np.arcsin(100.0 / 800.0) / np.pi)
+    assert abs(r["BP1 < -100 Pa for [s]"] - expect) < 0.005
+    assert abs(r["Fx max [N/m]"] - 90.0) < 0.5 and abs(r["V_G max [m3/m]"] - 0.004) < 1e-5
+    assert r["wall time [s]"] == 12.0
