@@ -5,7 +5,7 @@ import sys
 import pytest
 import yaml
 
-from taichi_sph.config import ConfigError, SCHEMA, load_case, markdown_reference, resolve
+from taichi_sph.config import ConfigError, load_case, markdown_reference, resolve
 
 from conftest import CONFIGS, ROOT
 

@@ -7,7 +7,6 @@ failures (strict: they turn red the day they pass) until the scheme gets them ri
 plateau depends steeply on height (2.7-3.0 mean 1.46 at y = 0.03 m, 0.37 at 0.115 m, 0.085 at
 0.151-0.160 m, measured at H/dx = 40): the free-slip front is a thin wedge (README, validation).
 """
-import numpy as np
 import pytest
 
 from conftest import run_case

@@ -1,5 +1,4 @@
 """Kernel, neighbour search, float64 positions and the EOS: unit checks against exact answers."""
-import math
 
 import numpy as np
 import pytest
