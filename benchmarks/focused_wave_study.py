@@ -31,6 +31,7 @@ sys.path.insert(0, str(ROOT))
 
 from taichi_sph import wavemaker as wm  # noqa: E402
 from taichi_sph.config import load_case  # noqa: E402
+from taichi_sph.damping import kinematic_viscosity  # noqa: E402
 from validation.references import load_probe_csv, run_wall_s  # noqa: E402
 
 T_CHAR = 1.563  # s, the paper's characteristic period (4.2): crests are ~T apart
@@ -50,7 +51,7 @@ def crests(t, eta, floor: float = 0.02):
 
 def equivalent_viscosity(run: Path, cfg: dict) -> float:
     info = json.loads((run / "run.json").read_text())
-    return cfg["scheme"]["alpha"] * info["h"] * info["c0"] / (2 * (cfg["case"]["dim"] + 2))
+    return kinematic_viscosity(cfg["scheme"]["alpha"], info["h"], info["c0"], cfg["case"]["dim"])
 
 
 def run_signal(run: Path):

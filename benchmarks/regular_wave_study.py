@@ -29,6 +29,7 @@ sys.path.insert(0, str(ROOT))
 
 from taichi_sph import wavemaker as wm  # noqa: E402
 from taichi_sph.config import load_case  # noqa: E402
+from taichi_sph.damping import kinematic_viscosity  # noqa: E402
 from validation.references import load_probe_csv, run_wall_s  # noqa: E402
 
 CASE = ROOT / "configs" / "regular_h050.yaml"
@@ -53,7 +54,7 @@ def viscous_decay(run: Path, cfg: dict, k: float, cg: float, x: float) -> float:
     """Height ratio a linear wave keeps after travelling x under the artificial viscosity alone:
     nu = alpha h c0 / (2 (d + 2)) and a ~ exp(-2 nu k^2 t), t = x / c_g."""
     info = json.loads((run / "run.json").read_text())
-    nu = cfg["scheme"]["alpha"] * info["h"] * info["c0"] / (2 * (cfg["case"]["dim"] + 2))
+    nu = kinematic_viscosity(cfg["scheme"]["alpha"], info["h"], info["c0"], cfg["case"]["dim"])
     return math.exp(-2 * nu * k * k * x / cg)
 
 

@@ -16,11 +16,16 @@ import taichi as ti
 RAMPS = {"none": (-1, 1.0), "+x": (0, 1.0), "-x": (0, -1.0), "+y": (1, 1.0), "-y": (1, -1.0)}
 
 
+def kinematic_viscosity(alpha: float, h: float, c0: float, dim: int) -> float:
+    """nu = alpha h c0 / (2 (d + 2)) of the artificial viscosity term (NUMERICS 2)."""
+    return alpha * h * c0 / (2.0 * (dim + 2))
+
+
 def region_alpha(region: dict, dim: int, h: float, c0: float) -> float:
     """The region's alpha: its `alpha`, or the alpha that gives its `nu` (water's c0)."""
     if region.get("nu") is None:
         return region["alpha"]
-    return 2.0 * (dim + 2) * region["nu"] / (h * c0)
+    return region["nu"] / kinematic_viscosity(1.0, h, c0, dim)
 
 
 @ti.data_oriented
@@ -28,7 +33,6 @@ class DampingRegions:
     def __init__(self, dim: int, real, regions: list[dict], alpha: float, delta: float,
                  h: float, c0: float):
         regions = [dict(r, alpha=region_alpha(r, dim, h, c0)) for r in regions]
-        self.alphas = [r["alpha"] for r in regions]
         self.dim, self.count = dim, len(regions)
         n = max(1, self.count)
         self.lo = ti.Vector.field(dim, ti.f64, n)

@@ -60,6 +60,11 @@ def stokes_crest_coefficient(kh):
     return np.cosh(kh) * (2.0 + np.cosh(2 * kh)) / (4.0 * np.sinh(kh) ** 3)
 
 
+def stokes_crest(a, k: float, depth: float):
+    """Second-order crest a + G(kh) k a^2 of a wave of linear amplitude a."""
+    return a + stokes_crest_coefficient(k * depth) * k * np.asarray(a, dtype=float) ** 2
+
+
 def linear_amplitude_for_crest(crest: float, k: float, depth: float) -> float:
     """The linear amplitude a whose second-order crest a + G k a^2 equals `crest`."""
     gk = float(stokes_crest_coefficient(k * depth)) * k

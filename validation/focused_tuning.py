@@ -64,8 +64,7 @@ def tune(case: Path):
         f["focus_time"] += T_DECK - c["DECK"][1]
     f["crest"], f["focus_time"] = round(f["crest"], 6), round(f["focus_time"], 4)
     sig, c = linear_crests(wm, depth)
-    c["WG3_second_order"] = (c["WG3"][0] + float(wavemaker.stokes_crest_coefficient(k_p * depth))
-                             * k_p * c["WG3"][0] ** 2, c["WG3"][1])
+    c["WG3_second_order"] = (float(wavemaker.stokes_crest(c["WG3"][0], k_p, depth)), c["WG3"][1])
     return cfg, sig, c
 
 
