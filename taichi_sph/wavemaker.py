@@ -309,7 +309,11 @@ def write_paddle_csv(path: str | Path, signal: PaddleSignal, t_end: float, dt: f
     """Sample a signal on [0, t_end] every dt and write it as a (t, x) CSV (repr precision)."""
     n = int(round(t_end / dt))
     t = np.arange(n + 1) * dt
-    x = signal.state(t)[0]
+    write_record(path, t, signal.state(t)[0], header)
+
+
+def write_record(path: str | Path, t, x, header: str = "") -> None:
+    """Write samples (t, x) as a paddle CSV: '#' header lines, then t,x at repr precision."""
     lines = [f"# {line}" for line in header.splitlines()] if header else []
     lines.append("t,x")
     lines += [f"{ti!r},{xi!r}" for ti, xi in zip(t.tolist(), x.tolist())]
