@@ -22,6 +22,7 @@ the viewer.
 """
 import argparse
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -137,6 +138,22 @@ def plots(runs: dict, out: Path, window: float) -> None:
                   "--out", str(out / f"tic_{tic}")])
 
 
+def run_side_by_side(cmds: list, jobs: int) -> None:
+    """Run simulate commands, `jobs` at a time, each on its share of the CPU threads."""
+    threads = max(1, (os.cpu_count() or 1) // max(1, jobs))
+    if jobs > 1:
+        cmds = [c + ["--set", f"runtime.threads={threads}"] for c in cmds]
+    pending, active = list(cmds), []
+    while pending or active:
+        while pending and len(active) < max(1, jobs):
+            active.append(subprocess.Popen(pending.pop(0), cwd=ROOT))
+        done = active.pop(0)
+        if done.wait() != 0:
+            for p in active:
+                p.wait()
+            raise subprocess.CalledProcessError(done.returncode, done.args)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cases", default="h065,h065:notic,h070,h070_hb07785,h070_hb07985")
@@ -161,6 +178,11 @@ def main(argv=None) -> int:
     ap.add_argument("--slam-near", type=float, default=18.7, metavar="T",
                     help="of several rises of F_y through --impact-load, the slam is the one "
                          "nearest T [s] (18.7 s: the focused crest at the deck front)")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="case override for every run (repeatable), e.g. the paddle record"
+                         " calibrated at this resolution: wavemaker.file=focused_h070_paddle_r25.csv")
+    ap.add_argument("--jobs", type=int, default=1,
+                    help="independent cases run side by side, the CPU threads shared among them")
     args = ap.parse_args(argv)
     precursors = dict(p.split("=", 1) for p in args.precursor)
     out = Path(args.out)
@@ -171,32 +193,34 @@ def main(argv=None) -> int:
         case, _, variant = name.partition(":")
         return out / f"{case}{'_' + variant if variant else ''}_r{args.resolution}"
 
-    def simulate(name: str, *extra: str) -> None:
+    def command(name: str, *extra: str) -> list:
         case, _, variant = name.partition(":")
         cmd = [sys.executable, "-m", "taichi_sph.simulate", str(ROOT / "configs" / f"{case}.yaml"),
                "--out", str(run_dir(name)), "--resolution", args.resolution, "--arch", args.arch,
                "--quiet"]
+        for kv in args.set:
+            cmd += ["--set", kv]
         if variant == "notic":
             cmd += ["--set", "scheme.tic=false"]
         if args.end_time:
             cmd += ["--end-time", args.end_time]
         if case in precursors and not {"--resume", "--branch-from"} & set(extra):
             cmd += ["--start-from", precursors[case], "--start-at", str(args.start_at)]
-        subprocess.run(cmd + list(extra), check=True, cwd=ROOT)
+        return cmd + list(extra)
 
     # ':notic' variants that branch from their TIC-on case (run together with it)
     branches = {f"{n}:notic" for n in names if args.branch_at is not None and f"{n}:notic" in names}
+    alone = [] if args.skip_run else [n for n in names if n not in branches
+                                       and f"{n}:notic" not in branches]
+    run_side_by_side([command(n) for n in alone], args.jobs)
     runs, results = {}, {}
     for name in names:
         run = run_dir(name)
-        if args.skip_run or name in branches:
-            pass
-        elif f"{name}:notic" in branches:  # the shared part once, then both branches
-            simulate(name, "--end-time", str(args.branch_at))
-            simulate(f"{name}:notic", "--branch-from", str(run))
-            simulate(name, "--resume")
-        else:
-            simulate(name)
+        if not args.skip_run and f"{name}:notic" in branches:  # the shared part, then both
+            for cmd in (command(name, "--end-time", str(args.branch_at)),
+                        command(f"{name}:notic", "--branch-from", str(run)),
+                        command(name, "--resume")):
+                subprocess.run(cmd, check=True, cwd=ROOT)
         if not (run / "probes/forces.csv").is_file():
             print(f"{name}: no run in {run}", file=sys.stderr)
             continue
