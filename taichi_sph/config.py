@@ -154,13 +154,6 @@ PADDLE_REGULAR = Section({
     "second_order": Key(False, "-", "add Madsen's (1971) second-order stroke correction", "bool"),
 }, "regular wave from linear piston theory (NUMERICS 9)")
 
-PADDLE_CALIBRATED = Section({
-    "h_over_dx": Key(_REQUIRED, "-", "the resolution H/dx the record was corrected at",
-                     min=0.0, open_min=True),
-    "file": Key(_REQUIRED, "-", "CSV record (t [s], x [m]), relative to the case file", "str"),
-}, "a paddle record corrected in this flume at one resolution (python -m"
-   " taichi_sph.paddle_correction, benchmarks/paddle_calibration.py)")
-
 PADDLE_FOCUSED = Section({
     "focus_x": Key(12.45, "m", "focus position x_f (from the piston's home)"),
     "focus_time": Key(18.6, "s", "focus time t_f", min=0.0),
@@ -243,9 +236,6 @@ SCHEMA = Section({
                      " case.reference_depth)", nullable=True, min=0.0, open_min=True),
         "file": Key(None, "-", "file: CSV record (t [s], x [m]), relative to the case file", "str",
                     nullable=True),
-        "calibrated": ListOf(PADDLE_CALIBRATED, "with source file: a run at a listed"
-                             " resolution.h_over_dx is driven by that record instead of `file`"
-                             " (the flume's damping at that resolution corrected for)"),
         "regular": PADDLE_REGULAR,
         "focused": PADDLE_FOCUSED,
     }, "piston wave maker (NUMERICS 9); python -m taichi_sph.wavemaker writes it to CSV"),
@@ -460,15 +450,8 @@ def read_raw(path: Path, _seen=()) -> dict:
     base = read_raw(ppath, _seen + (path.resolve(),))
     # the parent's paddle record stays where the parent points (paths are file-relative)
     wm = base.get("wavemaker")
-
-    def rebase(f):
-        return str(Path(os.path.relpath(ppath.parent / f, path.parent.resolve())))
-    if isinstance(wm, dict):
-        if isinstance(wm.get("file"), str):
-            wm["file"] = rebase(wm["file"])
-        for c in wm.get("calibrated") or []:
-            if isinstance(c, dict) and isinstance(c.get("file"), str):
-                c["file"] = rebase(c["file"])
+    if isinstance(wm, dict) and isinstance(wm.get("file"), str):
+        wm["file"] = str(Path(os.path.relpath(ppath.parent / wm["file"], path.parent.resolve())))
     return _merge(base, raw)
 
 
@@ -509,13 +492,6 @@ def _cross_checks(cfg: dict) -> None:
                   " choose file, regular or focused")
     if wm["source"] == "file" and not wm["file"]:
         _fail("wavemaker.file", None, "required for source file")
-    res = [c for c in wm["calibrated"]
-           if abs(c["h_over_dx"] - cfg["resolution"]["h_over_dx"]) < 1e-9]
-    if len(res) > 1:
-        _fail("wavemaker.calibrated", [c["file"] for c in res],
-              f"one record per resolution (h_over_dx {res[0]['h_over_dx']:g} twice)")
-    if wm["source"] == "file" and res:
-        wm["file"] = res[0]["file"]
     f = wm["focused"]
     if f["f_min"] >= f["f_max"]:
         _fail("wavemaker.focused.f_min", f["f_min"], "must be below wavemaker.focused.f_max")

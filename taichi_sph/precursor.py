@@ -46,13 +46,7 @@ def snapshot_at(run_dir: Path, t: float) -> tuple[float, Path]:
 def differences(parent: dict, cfg: dict) -> list[str]:
     """Config keys that make the precursor's water not this case's water."""
     bad = [f"case.{k}" for k in MATCH_CASE_KEYS if parent["case"].get(k) != cfg["case"].get(k)]
-
-    def section(c: dict, k: str):
-        v = c.get(k)
-        if k == "wavemaker" and isinstance(v, dict):  # `calibrated` only chooses `file`
-            v = {key: val for key, val in v.items() if key != "calibrated"}
-        return v
-    bad += [k for k in MATCH_SECTIONS if section(parent, k) != section(cfg, k)]
+    bad += [k for k in MATCH_SECTIONS if parent.get(k) != cfg.get(k)]
     mine = {json.dumps(w, sort_keys=True) for w in cfg["walls"]}
     for w in parent["walls"]:
         if json.dumps(w, sort_keys=True) not in mine:

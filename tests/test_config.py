@@ -101,21 +101,3 @@ def test_extends_merges_mappings_replaces_lists_and_keeps_parent_paths(tmp_path)
     loop.write_text("extends: loop.yaml\n")
     with pytest.raises(ConfigError, match="loop"):
         load_case(loop)
-
-
-def test_a_calibrated_record_drives_the_run_at_its_resolution_only(tmp_path):
-    (tmp_path / "parent.yaml").write_text(
-        "fluid: [{box: [0, 0, 1, 1]}]\nwavemaker:\n  source: file\n  file: design.csv\n"
-        "  calibrated: [{h_over_dx: 25, file: rec/r25.csv}]\n")
-    sub = tmp_path / "sub"
-    sub.mkdir()
-    (sub / "child.yaml").write_text("extends: ../parent.yaml\n")
-    at = {r: load_case(sub / "child.yaml", [f"resolution.h_over_dx={r}"])["wavemaker"]["file"]
-          for r in (25, 50)}
-    assert (sub / at[25]).resolve() == (tmp_path / "rec/r25.csv").resolve()  # parent-relative
-    assert (sub / at[50]).resolve() == (tmp_path / "design.csv").resolve()
-    with pytest.raises(ConfigError, match="wavemaker.calibrated.*one record per resolution"):
-        resolve({"fluid": [{"box": [0, 0, 1, 1]}],
-                 "wavemaker": {"source": "file", "file": "a.csv",
-                               "calibrated": [{"h_over_dx": 25, "file": "b.csv"},
-                                              {"h_over_dx": 25, "file": "c.csv"}]}})

@@ -103,16 +103,3 @@ def test_a_new_wall_in_the_water_at_the_start_time_is_refused(runs, capsys):
     assert rc == 2
     err = capsys.readouterr().err
     assert "lie within dx/2 of this case's walls" in err and "start earlier" in err
-
-
-def test_the_record_that_drives_the_paddle_is_compared_not_how_it_was_chosen():
-    from taichi_sph.config import load_case
-    from taichi_sph.precursor import differences
-
-    by_file = ["wavemaker.source=file", "wavemaker.file=rec.csv", "resolution.h_over_dx=25"]
-    parent = load_case(DECK, by_file)
-    same = load_case(DECK, by_file + ["wavemaker.calibrated=[{h_over_dx: 25, file: rec.csv}]"])
-    assert differences(parent, same) == []
-    other = load_case(DECK, by_file + ["wavemaker.calibrated=[{h_over_dx: 25, file: r25.csv}]"])
-    assert other["wavemaker"]["file"] == "r25.csv"
-    assert differences(parent, other) == ["wavemaker"]
