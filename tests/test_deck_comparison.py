@@ -75,3 +75,19 @@ def test_of_two_impacts_the_slam_is_the_one_nearest_the_focus_time(tmp_path):
     r = mod.analyse(tmp_path, window=0.0, slam_near=2.3)
     assert abs(r["impact [s]"] - slam) < 0.002 and abs(r["first touch [s]"] - first) < 0.002
     assert abs(r["Fy max (lift) [N/m]"] - 300.0) < 1.0 and abs(r["BP1 min [Pa]"] + 700.0) < 5.0
+
+
+def test_cases_run_side_by_side_and_a_failure_stops_the_batch(tmp_path):
+    import subprocess
+    import sys
+
+    import pytest
+
+    write = "import sys, pathlib; pathlib.Path(sys.argv[1]).write_text(' '.join(sys.argv[2:]))"
+    cmds = [[sys.executable, "-c", write, str(tmp_path / f"{i}.txt")] for i in range(3)]
+    dc = load_script()
+    dc.run_side_by_side(cmds, jobs=2)
+    assert all((tmp_path / f"{i}.txt").read_text().startswith("--set runtime.threads=")
+               for i in range(3))  # each on its share of the cores
+    with pytest.raises(subprocess.CalledProcessError):
+        dc.run_side_by_side([[sys.executable, "-c", "raise SystemExit(3)"]] + cmds[:1], jobs=2)
