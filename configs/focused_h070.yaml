@@ -2,23 +2,15 @@
 # NUMERICS 9-10). The paper's measured paddle records are not available: the paddle record
 # focused_h070_paddle.csv next to this file was synthesised by linear theory from the
 # wavemaker.focused parameters below (JONSWAP/NewWave amplitudes, 0.35-1.0 Hz, peak at the
-# paper's characteristic period T = 1.563 s) and tuned in this SPH flume at H/dx = 25 (the
-# default resolution) to what the paper measured: the WG3 (x = 11.104 m) crest near 0.19 m and
-# the plunge on the deck near t = 18.7 s. Measured at H/dx = 25 (validation/results/
-# deck_clearance_h25.md): WG3 crest 0.173 m @ 18.02 s without the deck, impact on the h070 deck
-# at 18.63 s. The group tuned by linear theory instead (focus_x 12.45 m, the paper's
-# theoretical focus; focus_time 18.5405 s; crest 0.160231 m: a second-order WG3 crest of 0.19 m,
-# validation/focused_tuning.py) lost its focusing crest to the scheme's dissipation and to
-# amplitude dispersion in SPH: WG3 0.121 m one wave early (16.2 s), no water on the deck.
-# The SPH-tuned focus lies 1.55 m downstream of the paper's and the crest is 1.36 times the
-# linear tuning's; at higher resolution (less dissipation) the group is steeper than the paper's.
-# Regenerate the CSV with
+# paper's characteristic period T = 1.563 s), tuned with validation/focused_tuning.py so that the
+# second-order (Stokes) crest at WG3 (x = 11.104 m) is 0.19 m and the crest passes the deck front (x = 12.757 m)
+# at t = 18.7 s; theoretical focus x = 12.45 m (paper). Regenerate it with
 #   python -m taichi_sph.wavemaker configs/focused_h070.yaml --source focused --dt 0.01 \
 #       --end-time 24 --out configs/focused_h070_paddle.csv
 # A measured record (t [s], x [m]) can replace the CSV without any other change.
 case:
   name: focused_h070
-  end_time: 20.0            # s; the crest reaches the deck front near t = 18.7 s
+  end_time: 20.0            # s; the group focuses near t = 18.6 s
   reference_depth: 0.70      # m, still-water depth H
 resolution:
   h_over_dx: 25             # H/dx (--resolution 50 for the acceptance run, 200 = the paper's)
@@ -28,9 +20,9 @@ wavemaker:
   source: file
   file: focused_h070_paddle.csv
   focused:                  # how the CSV was made (used by --source focused)
-    focus_x: 14.0           # m, tuned in SPH at H/dx = 25 (paper's theoretical focus: 12.45)
-    focus_time: 21.24       # s, tuned in SPH: impact on the deck near t = 18.7 s
-    crest: 0.2179           # m, tuned in SPH: WG3 crest 0.17-0.18 m (paper 0.19 m)
+    focus_x: 12.45          # m, theoretical focus (paper 4.2)
+    focus_time: 18.5405       # s, tuned: crest at x = 12.757 m at t = 18.7 s
+    crest: 0.160231             # m, tuned: crest 0.19 m at WG3 to second order (linear 0.15 m)
     f_min: 0.35             # Hz
     f_max: 1.0              # Hz
     components: 40

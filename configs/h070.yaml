@@ -1,10 +1,11 @@
 # Freak-wave slamming on the fixed platform deck (paper 3, 5, 6; NUMERICS 10), single phase,
-# still-water depth 0.70 m: the flume and paddle record of focused_h070.yaml plus the platform
-# (0.5 m x 0.12 m, front face at x = 12.757 m, bottom at H_b = 0.7485 m above the flume bottom),
+# still-water depth 0.70 m: the flume and paddle record of focused_h070_sph.yaml (the group
+# tuned in SPH) plus the platform (0.5 m x 0.12 m, front face at x = 12.757 m, bottom at
+# H_b = 0.7485 m above the flume bottom,
 # its four pressure sensors, forces, green water and the sponge layer under it.
 # --resolution 200 is the paper's H/dx; the default 25 runs on a laptop (about 15-25 min on 2
 # cores). --set scheme.tic=false gives the classic delta-SPH of the paper's Figs. 14-15.
-extends: focused_h070.yaml
+extends: focused_h070_sph.yaml
 case:
   name: h070
   end_time: 20.0            # s: impact ~18.7 s, suction stage to ~19.5 s

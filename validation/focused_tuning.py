@@ -31,9 +31,7 @@ sys.path.insert(0, str(ROOT))
 from taichi_sph import wavemaker  # noqa: E402
 from taichi_sph.config import load_case  # noqa: E402
 
-# focused_h070 is tuned in the SPH flume instead (its case file; validation/results/
-# deck_clearance_h25.md): this linear tuning put no water on the deck there
-DEPTHS = ("065", "067")
+DEPTHS = ("065", "067", "070")
 X_WG3, X_DECK = 11.104, 12.757
 CREST_WG3, T_DECK = 0.19, 18.7  # m (second-order crest), s
 DT, T_RECORD = 0.01, 24.0  # s: the shipped CSV's sampling and length
