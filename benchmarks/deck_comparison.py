@@ -7,9 +7,9 @@ the headline figures next to the paper's.
 
 A case name with ':notic' runs with --set scheme.tic=false (the classic delta-SPH); with
 --branch-at T it shares the TIC-on run up to T (a run checkpoints its end) and switches TIC off
-there. With --precursor CASE=RUN_DIR a case (and its variants) starts from the water of a flume-only run of the same depth
-and resolution at --start-at (simulate --start-from: the flume's 16 s are not run again). Pressures
-and forces pass through a transducer filter (moving average, --filter, default 20 ms). For
+there. With --precursor CASE=RUN_DIR a case (and its variants) starts from the water of a
+flume-only run of the same depth and resolution at --start-at (simulate --start-from: the
+flume's 16 s are not run again). Pressures and forces pass through a transducer filter (moving average, --filter, default 20 ms). For
 every run, around the slam (from when F_y rises through --impact-load, default 100 N/m: a 2 cm
 head over the 0.5 m deck; of several such rises, the one nearest --slam-near, default 18.7 s, when
 the focused crest passes the deck front by the records' tuning; and the second after it):
@@ -179,8 +179,8 @@ def main(argv=None) -> int:
                     help="of several rises of F_y through --impact-load, the slam is the one "
                          "nearest T [s] (18.7 s: the focused crest at the deck front)")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                    help="case override for every run (repeatable), e.g. the paddle record"
-                         " calibrated at this resolution: wavemaker.file=focused_h070_paddle_r25.csv")
+                    help="case override for every run (repeatable), e.g. another focused group:"
+                         " wavemaker.source=focused --set wavemaker.focused.crest=0.2")
     ap.add_argument("--jobs", type=int, default=1,
                     help="independent cases run side by side, the CPU threads shared among them")
     args = ap.parse_args(argv)

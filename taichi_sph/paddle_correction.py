@@ -11,7 +11,9 @@ record by the ratio of the target to the measured spectrum in the group's band,
 with T and M the Fourier transforms of the target and the measured elevation over one time
 window that holds the group (from the first waves' arrival to before reflections or the run's
 end). The same window on both makes a record that already fits a fixed point.
-For a linear flume one step is exact; a nonlinear one converges in a few. The gain |T/M| is
+For a linear flume one step is exact; how far a nonlinear one is from that decides whether
+iterating converges (for the freak-wave group at H/dx = 25 it does not:
+validation/results/paddle_calibration_h070_h25.md). The gain |T/M| is
 capped (`max_gain`) where the measured spectrum is weak, and the change is tapered like the
 design record (start-up and stop ramps), so the paddle still starts and ends at rest.
 
@@ -21,7 +23,7 @@ signal's bound harmonics inside the band are treated as linear: they are small b
 first-order group and the design already counts the second-order crest.
 
     python -m taichi_sph.paddle_correction configs/focused_h070.yaml --run runs/focused_h070 \
-        --gauge WG3 --window 11 20 --out configs/focused_h070_paddle_r25.csv
+        --gauge WG3 --window 2 20 --out runs/focused_h070_paddle_it1.csv
 """
 from __future__ import annotations
 
@@ -66,7 +68,7 @@ def correct(t, x_p, eta_measured, eta_target, window: tuple[float, float], band:
     capped = np.clip(gain, 1.0 / max_gain, max_gain)
     ratio = np.where(gain > 0, ratio * capped / np.maximum(gain, 1e-300), 1.0)
     x_new = np.fft.irfft(X * ratio, n)[: len(t)]
-    r, _, _ = wavemaker._window(t, ramp_up, stop, ramp_down)
+    r, _, _ = wavemaker.ramp_window(t, ramp_up, stop, ramp_down)
     x_new = x_p + r * (x_new - x_p)  # the change tapered: the paddle still starts and stops at rest
     info = {"f": f[in_band], "gain": gain[in_band], "phase": np.angle(ratio[in_band])}
     return x_new, info
@@ -132,13 +134,14 @@ def correct_from_run(cfg: dict, run: Path, gauge: str, window: tuple[float, floa
     x_new, info = correct(t, x_p, eta_m, eta_t, window, (f["f_min"], f["f_max"]), max_gain,
                           ramp_up=f["ramp_up"], stop=f["duration"], ramp_down=f["ramp_down"])
     sel = (t >= window[0]) & (t <= window[1])
+    target = crest(t[sel], eta_t[sel])
+    k_peak = float(wavemaker.wavenumber(2 * np.pi * f["f_peak"], depth, g))
     report = {"record": str(record), "run": str(run), "gauge": gauge, "window": list(window),
               "h_over_dx": rcfg["resolution"]["h_over_dx"],
               "measured_crest": crest(t[sel], eta_m[sel]),
-              "target_linear_crest": crest(t[sel], eta_t[sel]),
-              "target_second_order_crest": float(wavemaker.stokes_crest(
-                  crest(t[sel], eta_t[sel])[0], float(wavemaker.wavenumber(
-                      2 * np.pi * f["f_peak"], depth, g)), depth)),
+              "target_linear_crest": target,
+              "target_second_order_crest": float(wavemaker.stokes_crest(target[0], k_peak,
+                                                                        depth)),
               "gain": [float(info["gain"].min()), float(info["gain"].max())],
               "stroke": [float(np.abs(x_p).max()), float(np.abs(x_new).max())]}
     return t, x_new, report

@@ -125,7 +125,7 @@ def _taper(s):
     return r, dr, ddr
 
 
-def _window(t, ramp_up: float, t_end: float | None = None, ramp_down: float = 0.0):
+def ramp_window(t, ramp_up: float, t_end: float | None = None, ramp_down: float = 0.0):
     """w(t), w', w'': 0 -> 1 over [0, ramp_up], 1 -> 0 over [t_end - ramp_down, t_end]."""
     t = np.asarray(t, dtype=float)
     w, dw, ddw = np.ones_like(t), np.zeros_like(t), np.zeros_like(t)
@@ -207,7 +207,7 @@ class RegularSignal(PaddleSignal):
         f = A1 * s1 + A2 * s2
         df = A1 * w * c1 + 2 * A2 * w * c2
         ddf = -A1 * w * w * s1 - 4 * A2 * w * w * s2
-        r, dr, ddr = _window(t, self.ramp)
+        r, dr, ddr = ramp_window(t, self.ramp)
         return r * f, dr * f + r * df, ddr * f + 2 * dr * df + r * ddf
 
 
@@ -265,7 +265,7 @@ class FocusedSignal(PaddleSignal):
         f = (amp * np.sin(ph)).sum(-1)
         df = (amp * self.omega * np.cos(ph)).sum(-1)
         ddf = -(amp * self.omega ** 2 * np.sin(ph)).sum(-1)
-        w, dw, ddw = _window(t, self.ramp_up, self.t_stop, self.ramp_down)
+        w, dw, ddw = ramp_window(t, self.ramp_up, self.t_stop, self.ramp_down)
         return w * f, dw * f + w * df, ddw * f + 2 * dw * df + w * ddf
 
 

@@ -29,6 +29,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from taichi_sph import wavemaker  # noqa: E402
+from taichi_sph.paddle_correction import crest  # noqa: E402
 from taichi_sph.config import load_case  # noqa: E402
 
 DEPTHS = ("065", "067", "070")
@@ -43,12 +44,7 @@ def linear_crests(wm: dict, depth: float, g: float = 9.81):
     x = sig.state(t)[0]
     out = {}
     for name, xg in (("WG1", 6.894), ("WG3", X_WG3), ("DECK", X_DECK)):
-        eta = wavemaker.linear_elevation(t, x, xg, depth, g)
-        k = int(np.argmax(eta))
-        # parabolic refinement of the crest time between samples
-        a, b, c = eta[k - 1], eta[k], eta[k + 1]
-        off = 0.5 * (a - c) / (a - 2 * b + c)
-        out[name] = (float(b - 0.25 * (a - c) * off), float(t[k] + off * DT))
+        out[name] = crest(t, wavemaker.linear_elevation(t, x, xg, depth, g))
     return sig, out
 
 
