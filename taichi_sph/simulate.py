@@ -220,9 +220,9 @@ def main(argv=None) -> int:
               file=sys.stderr)
         return 3
     summary.update(setup_s=compile_and_setup, total_wall_s=time.perf_counter() - t0)
-    prev = record.get("previous") or {}  # a resumed run: add up the finished parts
-    summary["run_wall_s"] = prev.get("run_wall_s", prev.get("total_wall_s", 0.0)) + summary[
-        "total_wall_s"]
+    # the whole run over its --resume parts: checkpoints carry the stepping time before them,
+    # so a part killed after its last checkpoint counts up to that checkpoint
+    summary["run_wall_s"] = summary.pop("run_stepping_wall_s") + compile_and_setup
     record.update(status="complete", summary=summary)
     output.write_json(run_json, record)
     print(f"done: t = {summary['t_end']:.4g} s in {summary['steps']} steps, "

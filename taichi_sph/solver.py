@@ -186,6 +186,7 @@ class Simulation:
             s.t = float(start_time)
             self.next = dict.fromkeys(self.next, s.t)
         self.resumed_from = None
+        self.wall_before, self._wall0 = 0.0, time.perf_counter()
         if resume:
             self._resume()
         self.csv = {}
@@ -276,8 +277,10 @@ class Simulation:
 
     def checkpoint(self) -> None:
         s = self.solver
+        # wall_s: stepping time of the whole run up to here, over every resumed part
         meta = {"t": s.t, "steps": s.steps, "acc_max": s.acc_max, "next": self.next,
-                "snapshots": self.snapshots}
+                "snapshots": self.snapshots,
+                "wall_s": self.wall_before + time.perf_counter() - self._wall0}
         output.save_checkpoint(self.run_dir / "checkpoints", s.steps, s.state(PERSISTENT), meta)
 
     def _resume(self) -> None:
@@ -292,12 +295,13 @@ class Simulation:
         for csv in (self.run_dir / "probes").glob("*.csv"):
             output.truncate_csv(csv, meta["t"])
         self.resumed_from = {"t": meta["t"], "steps": meta["steps"]}
+        self.wall_before = meta.get("wall_s", 0.0)  # checkpoints before 0.1.x lack it
 
     # ------------------------------------------------------------------ run
     def run(self, end_time: float | None = None) -> dict:
         end = self.end_time if end_time is None else end_time
         s = self.solver
-        wall0 = time.perf_counter()
+        wall0 = self._wall0 = time.perf_counter()
         steps0 = s.steps
         try:
             while s.t < end - 1e-12:
@@ -326,4 +330,5 @@ class Simulation:
         steps = s.steps - steps0
         self.progress.finish()
         return {"wall_s": wall, "steps": steps, "t_end": s.t, "escaped": s.escaped,
+                "run_steps": s.steps, "run_stepping_wall_s": self.wall_before + wall,
                 "particle_steps_per_s": steps * self.case.counts["total"] / wall if wall else 0.0}

@@ -75,19 +75,27 @@ def test_resume_after_kill_is_bit_identical_on_another_thread_count(full_run, tm
         fa = meshio.read(sorted((full_run / "snapshots").glob("*.vtu"))[-1]).point_data[name]
         fb = meshio.read(sorted((tmp_path / "snapshots").glob("*.vtu"))[-1]).point_data[name]
         np.testing.assert_array_equal(fa, fb)
-    assert json.loads((tmp_path / "run.json").read_text())["resumed_from"]["t"] >= 0.3
+    info = json.loads((tmp_path / "run.json").read_text())
+    assert info["resumed_from"]["t"] >= 0.3
+    # the killed part left no summary; its stepping up to the checkpoint still counts
+    full = json.loads((full_run / "run.json").read_text())["summary"]
+    assert info["summary"]["run_steps"] == full["run_steps"]
+    assert info["summary"]["run_wall_s"] > info["summary"]["total_wall_s"]
 
 
 def test_resumed_run_adds_up_the_wall_time_of_its_parts(full_run, tmp_path):
     run = tmp_path / "run"
     shutil.copytree(full_run, run)
     first = json.loads((run / "run.json").read_text())["summary"]
+    before = json.loads((run / "checkpoints/latest.json").read_text())["wall_s"]
+    assert 0.8 * first["wall_s"] <= before <= first["wall_s"]  # the end checkpoint's stepping
     res = simulate(run, "--end-time", "0.9", "--resume")
     assert res.returncode == 0, res.stderr
     info = json.loads((run / "run.json").read_text())
     assert info["previous"] == first and info["resumed_from"]["t"] >= 0.8 - 1e-9
     s = info["summary"]
-    assert s["run_wall_s"] == pytest.approx(first["total_wall_s"] + s["total_wall_s"])
+    assert s["run_wall_s"] == pytest.approx(before + s["wall_s"] + s["setup_s"])
+    assert s["run_steps"] == first["run_steps"] + s["steps"]
 
 
 def test_a_run_made_before_a_key_existed_resumes_when_the_key_keeps_its_default(full_run,
