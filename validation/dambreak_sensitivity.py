@@ -2,10 +2,11 @@
 
 Runs configs/dambreak_buchner.yaml at H/dx = 40 to t sqrt(g/H) = 3.2 once per variant (two at a
 time, one thread each, ~1 min per pair on 2 cores) with three extra probes on the right wall:
-the point y = 0.115 m (0.19 H), TrixiParticles' 9 mm sensor (0.151-0.160 m) and the corner
-point y = 0.03 m. Writes a table of the mean p/(rho g H) over t sqrt(g/H) = 2.7-3.0 (the
-first-impact plateau) and 3.0-3.4, and the deepest fluid position past the right wall's
-equilibrium layer.
+the point y = 0.115 m (0.19 H), a 9 mm sensor (0.151-0.160 m, as in an early TrixiParticles
+setup) and the corner point y = 0.03 m. Writes a table of the mean p/(rho g H) over
+t sqrt(g/H) = 2.7-3.0 (the first-impact plateau) and 3.0-3.4, the deepest fluid position past the
+right wall's equilibrium layer, and P1 measured the way TrixiParticles' reference runs measure it
+(trixi_probe), for a like-for-like comparison with their published P1.
 
 python validation/dambreak_sensitivity.py [--out validation/out/dambreak_sensitivity]
                                           [--table validation/results/dambreak_sensitivity_h40.md]
@@ -44,6 +45,7 @@ VARIANTS = [
     ("alpha0", "no artificial viscosity", ["scheme.alpha=0.0"], ""),
     ("delta0", "no density diffusion", ["scheme.delta=0.0"], ""),
     ("cfl05", "CFL 0.5 instead of 1.25", ["scheme.cfl=0.5"], ""),
+    ("h15", "smoothing length 1.5 dx instead of 2 dx", ["resolution.smoothing_ratio=1.5"], ""),
 ]
 
 
@@ -81,6 +83,32 @@ def deepest_past_equilibrium(run: Path, dx: float) -> float:
     return (worst - last_column) / dx
 
 
+def trixi_probe(run: Path, dx: float) -> float:
+    """P1 (0.07-0.16 m) as TrixiParticles' reference runs measure it, from the snapshots (0.02 s
+    apart, their output interval): the mean over five points of a Shepard interpolation of the
+    fluid pressure with a Gaussian kernel of twice their smoothing length 1.32 dx (support 3 h),
+    negative values clipped; averaged over t sqrt(g/H) = 2.7-3.0."""
+    import meshio
+
+    h = 2.0 * 1.32 * dx
+    ys = np.linspace(0.16, 0.07, 5)
+    means = []
+    for f in sorted((run / "snapshots").glob("*.vtu")):
+        t = int(f.stem.split("_")[-1]) * 0.02 * np.sqrt(9.81 / H)
+        if not 2.7 <= t <= 3.0:
+            continue
+        m = meshio.read(f)
+        fluid = m.point_data["kind"] == 0
+        pts, p = m.points[fluid, :2], m.point_data["pressure"][fluid]
+        vals = []
+        for y in ys:
+            q = np.hypot(pts[:, 0] - WALL_X, pts[:, 1] - y) / h
+            w = np.where(q < 3.0, np.exp(-q * q), 0.0)
+            vals.append(max(0.0, float(w @ p / w.sum())) if w.sum() > 0 else 0.0)
+        means.append(np.mean(vals) / RHO_G_H)
+    return float(np.mean(means)) if means else float("nan")
+
+
 def summarise(run: Path, resolution: float = 40) -> dict:
     d = R.load_probe_csv(run / "probes/pressure.csv")
     T = d["time"] * np.sqrt(9.81 / H)
@@ -89,6 +117,7 @@ def summarise(run: Path, resolution: float = 40) -> dict:
         p = d[k] / RHO_G_H
         row[k] = (R.window_mean(T, p, 2.7, 3.0), R.window_mean(T, p, 3.0, 3.4))
     row["past"] = deepest_past_equilibrium(run, H / resolution)
+    row["trixi"] = trixi_probe(run, H / resolution)
     return row
 
 
@@ -128,22 +157,24 @@ def main(argv=None):
     lines = ["Mean p/(rho g H) over t sqrt(g/H) = 2.7-3.0 / 3.0-3.4 at H/dx = 40. Experiment "
              f"(Buchner 2002, P1): {exp[0]:.3f} / {exp[1]:.3f}.", "",
              "| variant | P1 (0.07-0.16 m) | y = 0.115 m | 9 mm sensor 0.151-0.160 m | y = 0.03 m "
-             "| deepest fluid past the wall's first layer [dx] |", "|---|---|---|---|---|---|"]
+             "| deepest fluid past the wall's first layer [dx] | P1, TrixiParticles' probe |",
+             "|---|---|---|---|---|---|---|"]
     for name, what, _, _ in VARIANTS:
         r = summarise(out / name)
         cells = " | ".join(f"{r[k][0]:.3f} / {r[k][1]:.3f}" for k in ("P1", "y0115", "sensor9mm",
                                                                      "y003"))
-        lines.append(f"| {name}: {what} | {cells} | {r['past']:.2f} |")
+        lines.append(f"| {name}: {what} | {cells} | {r['past']:.2f} | {r['trixi']:.3f} |")
     if finer:
         lines += ["", "The shipped case against resolution (same probes and windows):", "",
                   "| H/dx | P1 (0.07-0.16 m) | y = 0.115 m | 9 mm sensor 0.151-0.160 m | y = 0.03 m "
-                  "| deepest fluid past the wall's first layer [dx] |", "|---|---|---|---|---|---|"]
+                  "| deepest fluid past the wall's first layer [dx] | P1, TrixiParticles' probe |",
+                  "|---|---|---|---|---|---|---|"]
         for r in [40.0] + finer:
             run = out / ("default" if r == 40 else f"default_r{r:g}")
             row = summarise(run, r)
             cells = " | ".join(f"{row[k][0]:.3f} / {row[k][1]:.3f}"
                                for k in ("P1", "y0115", "sensor9mm", "y003"))
-            lines.append(f"| {r:g} | {cells} | {row['past']:.2f} |")
+            lines.append(f"| {r:g} | {cells} | {row['past']:.2f} | {row['trixi']:.3f} |")
     text = "\n".join(lines) + "\n"
     Path(a.table).write_text(text)
     print(text)
