@@ -3,8 +3,9 @@
 Runs configs/regular_h050.yaml (H = 0.5 m, T = 1.5 s, wave height 0.1 m) at the given H/dx and
 compares the gauges and velocity probes with linear piston theory:
 - wave height at each gauge: harmonic fit at the paddle frequency over five periods that start
-  when the ramped wave train has arrived (ramp + x / c_g) and, at WG1, end before a reflection
-  from the absorber could return;
+  when the ramped wave train has arrived (ramp + x / c_g); in the case's flume a reflection
+  from the absorber's entry (12.05 m) is back at WG1 from about 12.3 s, inside its 7.9-15.4 s
+  window (see --set below for a flume where it is not);
 - period: mean interval of zero up-crossings in the same window;
 - phase: lag of the fitted harmonic behind the linear prediction of the same paddle record
   (taichi_sph.wavemaker.linear_elevation), in seconds;
@@ -21,7 +22,14 @@ viscosity out of the flume, so what is left of the height deficit is not viscous
 --absorber-nu NU gives the absorber a kinematic viscosity [m^2/s] instead of alpha = 0.6
 (absorbers[0].nu; 0.066 m^2/s is what alpha = 0.6 is at H/dx = 25), so its absorption does not
 fall as the resolution rises. --end-time shortens the runs (18.5 s is needed for WG3 and the
-reflection; 15.6 s covers WG1 and V1).
+reflection; 15.6 s covers WG1 and V1). --set passes further overrides and --tag names the runs;
+WG1's five periods end before a reflection can return only in a longer flume, e.g.
+
+    python benchmarks/regular_wave_study.py --resolutions 50 --end-time 15.5 --tag _long20.5 \
+        --set "fluid.0.box=[0.0, 0.0, 20.5, 0.5]" --set "walls.0.box=[-0.3, 0.0, 20.5, 0.9]" \
+        --set "absorbers.0.box=[14.85, -0.2, 20.5, 1.2]"
+
+(the reflection from the absorber's entry is back at WG1 at 16.3 s instead of 12.3 s).
 """
 import argparse
 import json
@@ -205,6 +213,9 @@ def main(argv=None) -> int:
     ap.add_argument("--alpha", type=float, help="scheme.alpha for the runs (default: the case's)")
     ap.add_argument("--absorber-nu", type=float, help="absorbers[0].nu for the runs [m^2/s]")
     ap.add_argument("--end-time", type=float, help="case.end_time for the runs [s]")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="more overrides for the runs (e.g. a longer flume)")
+    ap.add_argument("--tag", help="suffix of the run folders and tables (default from the options)")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -215,6 +226,9 @@ def main(argv=None) -> int:
     if args.absorber_nu is not None:
         sets.append(f"absorbers.0.nu={args.absorber_nu!r}")
         tag += f"_nu{args.absorber_nu:g}"
+    sets += args.set
+    if args.tag is not None:
+        tag = args.tag
     cfg = load_case(CASE, sets)
     runs, results = {}, {}
     for res in [r.strip() for r in args.resolutions.split(",") if r.strip()]:
