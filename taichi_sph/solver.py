@@ -295,7 +295,8 @@ class Simulation:
         for csv in (self.run_dir / "probes").glob("*.csv"):
             output.truncate_csv(csv, meta["t"])
         self.resumed_from = {"t": meta["t"], "steps": meta["steps"]}
-        self.wall_before = meta.get("wall_s", 0.0)  # checkpoints before 0.1.x lack it
+        # older checkpoints lack it; a --branch-from run counts its parent's time before the branch
+        self.wall_before = meta.get("wall_s", 0.0)
 
     # ------------------------------------------------------------------ run
     def run(self, end_time: float | None = None) -> dict:
