@@ -32,6 +32,7 @@ from taichi_sph import wavemaker as wm  # noqa: E402
 from taichi_sph.config import load_case  # noqa: E402
 from taichi_sph.damping import kinematic_viscosity  # noqa: E402
 from validation.references import load_probe_csv  # noqa: E402
+from regular_wave_study import harmonic, viscous_decay  # noqa: E402  (same folder)
 
 CASE = ROOT / "configs" / "regular_h050.yaml"
 GAUGES = (0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0)
@@ -58,13 +59,6 @@ def reflection_free_until(x: float, length: float, cg: float) -> float:
     return (2.0 * edge - x) / cg
 
 
-def harmonic_height(t, y, omega):
-    """Twice the amplitude of the least-squares fit y ~ a cos + b sin + c."""
-    m = np.column_stack([np.cos(omega * t), np.sin(omega * t), np.ones_like(t)])
-    c, *_ = np.linalg.lstsq(m, y, rcond=None)
-    return 2.0 * math.hypot(c[0], c[1])
-
-
 def analyse(run: Path, cfg: dict, length: float) -> dict:
     reg = cfg["wavemaker"]["regular"]
     depth, H, T, ramp = cfg["case"]["reference_depth"], reg["height"], reg["period"], reg["ramp"]
@@ -72,6 +66,10 @@ def analyse(run: Path, cfg: dict, length: float) -> dict:
     k, cg = float(wm.wavenumber(omega, depth)), float(wm.group_velocity(omega, depth))
     info = json.loads((run / "run.json").read_text())
     nu = kinematic_viscosity(cfg["scheme"]["alpha"], info["h"], info["c0"], cfg["case"]["dim"])
+
+    def height(a):  # twice the amplitude of the harmonic fit over the period from a
+        sel = (t >= a) & (t < a + T)
+        return 2.0 * abs(harmonic(t[sel], d[g["name"]][sel], omega))
     d = load_probe_csv(run / "probes/gauges.csv")
     t = d["time"]
     rows = []
@@ -79,13 +77,12 @@ def analyse(run: Path, cfg: dict, length: float) -> dict:
         x = g["x"]
         t_end = min(t[-1], reflection_free_until(x, length, cg))
         starts = np.arange(ramp + x / cg + T, t_end - T + 1e-9, T)  # after the front's period
-        heights = [harmonic_height(t[(t >= a) & (t < a + T)], d[g["name"]][(t >= a) & (t < a + T)],
-                                   omega) for a in starts]
+        heights = [height(a) for a in starts]
         if not heights:
             continue
         rows.append({"name": g["name"], "x": x, "height": float(np.mean(heights)),
                      "periods": len(heights), "error": float(np.mean(heights)) / H - 1,
-                     "viscous_estimate": math.exp(-2 * nu * k * k * x / cg) - 1})
+                     "viscous_estimate": viscous_decay(run, cfg, k, cg, x) - 1})
     return {"nu": nu, "alpha": cfg["scheme"]["alpha"], "dx": info["dx"], "gauges": rows,
             "wall_s": info.get("summary", {}).get("run_wall_s")}
 
