@@ -66,12 +66,16 @@ def mean_period(t, y):
     return float(np.diff(tc).mean()) if len(tc) > 1 else float("nan")
 
 
+def run_viscosity(run: Path, cfg: dict) -> float:
+    """nu = alpha h c0 / (2 (d + 2)) [m^2/s] of the run's artificial viscosity (NUMERICS 2)."""
+    info = json.loads((run / "run.json").read_text())
+    return kinematic_viscosity(cfg["scheme"]["alpha"], info["h"], info["c0"], cfg["case"]["dim"])
+
+
 def viscous_decay(run: Path, cfg: dict, k: float, cg: float, x: float) -> float:
     """Height ratio a linear wave keeps after travelling x under the artificial viscosity alone:
-    nu = alpha h c0 / (2 (d + 2)) and a ~ exp(-2 nu k^2 t), t = x / c_g."""
-    info = json.loads((run / "run.json").read_text())
-    nu = kinematic_viscosity(cfg["scheme"]["alpha"], info["h"], info["c0"], cfg["case"]["dim"])
-    return math.exp(-2 * nu * k * k * x / cg)
+    a ~ exp(-2 nu k^2 t), t = x / c_g."""
+    return math.exp(-2 * run_viscosity(run, cfg) * k * k * x / cg)
 
 
 def analyse(run: Path, cfg: dict) -> dict:
@@ -80,7 +84,8 @@ def analyse(run: Path, cfg: dict) -> dict:
     omega = 2 * math.pi / T
     k = float(wm.wavenumber(omega, depth))
     cg = float(wm.group_velocity(omega, depth))
-    sig = wm.RegularSignal(H, T, depth, ramp, reg["second_order"])
+    sig = wm.RegularSignal(H, T, depth, ramp, reg["second_order"], target_x=reg["target_x"],
+                           nu=run_viscosity(run, cfg))
     gauges = load_probe_csv(run / "probes/gauges.csv")
     vel = load_probe_csv(run / "probes/velocity.csv")
     t = gauges["time"]
@@ -102,7 +107,8 @@ def analyse(run: Path, cfg: dict) -> dict:
                                "period": mean_period(t[sel], gauges[name][sel]),
                                "period_error": mean_period(t[sel], gauges[name][sel]) / T - 1,
                                "phase_lag_s": float(lag),
-                               "viscous_estimate": viscous_decay(run, cfg, k, cg, x) - 1}
+                               "viscous_estimate": sig.gain * viscous_decay(run, cfg, k, cg, x)
+                               - 1}
     for v in cfg["probes"]["velocity"]:
         name, (x, y) = v["name"], v["position"]
         t0 = ramp + x / cg

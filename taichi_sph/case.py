@@ -15,6 +15,7 @@ from scipy.spatial import cKDTree
 
 from . import eos, motion, wavemaker
 from .config import ConfigError
+from .damping import kinematic_viscosity
 from .particles import FLUID, WALL, WATER
 
 PHASES = ("water", "air")
@@ -144,15 +145,24 @@ def sound_speed(cfg: dict) -> tuple[float, float]:
     return u_ref, c_w
 
 
-def paddle_signal(cfg: dict, g_abs: float):
-    """The case's wave-maker signal (None without one); record errors become ConfigErrors."""
+def scheme_viscosity(cfg: dict) -> float:
+    """Kinematic viscosity [m^2/s] of the scheme's artificial viscosity in water (NUMERICS 2)."""
+    dx = cfg["case"]["reference_depth"] / cfg["resolution"]["h_over_dx"]
+    h = cfg["resolution"]["smoothing_ratio"] * dx
+    return kinematic_viscosity(cfg["scheme"]["alpha"], h, sound_speed(cfg)[1], cfg["case"]["dim"])
+
+
+def paddle_signal(cfg: dict, g_abs: float, source: str | None = None):
+    """The case's wave-maker signal (None without one; `source` overrides wavemaker.source);
+    record errors become ConfigErrors."""
     wm = cfg["wavemaker"]
-    if wm["source"] == "none":
+    if (source or wm["source"]) == "none":
         return None
     case_dir = Path(cfg.get("_source", "case.yaml")).parent
     try:
-        sig = wavemaker.from_config(wm, cfg["case"]["reference_depth"], g_abs, case_dir)
-        if isinstance(sig, wavemaker.FileSignal):
+        sig = wavemaker.from_config(wm, cfg["case"]["reference_depth"], g_abs, case_dir, source,
+                                    scheme_viscosity(cfg))
+        if isinstance(sig, wavemaker.FileSignal) and source is None:
             sig.require(cfg["case"]["end_time"])
     except wavemaker.WaveMakerError as exc:
         key, value = ("file", wm["file"]) if wm["source"] == "file" else ("source", wm["source"])

@@ -152,6 +152,10 @@ PADDLE_REGULAR = Section({
     "period": Key(1.5, "s", "wave period T", min=0.0, open_min=True),
     "ramp": Key(3.0, "s", "start-up ramp (quintic smoothstep)", min=0.0),
     "second_order": Key(False, "-", "add Madsen's (1971) second-order stroke correction", "bool"),
+    "target_x": Key(None, "m", "x where the wave has `height`: the stroke also makes up the decay"
+                    " the scheme's artificial viscosity gives on the way there, exp(2 nu k^2 x /"
+                    " c_g), nu = alpha h c_w / (2 (d + 2)) (null: `height` at the paddle)",
+                    nullable=True, min=0.0),
 }, "regular wave from linear piston theory (NUMERICS 9)")
 
 PADDLE_FOCUSED = Section({

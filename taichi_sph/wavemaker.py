@@ -77,6 +77,16 @@ def group_velocity(omega, depth: float, g: float = 9.81):
     return 0.5 * (1.0 + 2 * kh / np.sinh(np.minimum(2 * kh, 700.0))) * omega / k
 
 
+def viscous_decay(omega, depth: float, nu: float, x: float, g: float = 9.81):
+    """Height ratio exp(-2 nu k^2 x / c_g) a linear wave keeps after travelling x through a fluid
+    of kinematic viscosity nu (Lamb 1932, 348; with a free-slip bed the rate 2 nu k^2 holds at
+    any depth): what SPH's artificial viscosity, nu = alpha h c0 / (2 (d + 2)), takes from it."""
+    omega = np.asarray(omega, dtype=float)
+    k = wavenumber(omega, depth, g)
+    cg = group_velocity(np.maximum(omega, 1e-12), depth, g)
+    return np.exp(-2.0 * nu * k * k * x / cg)
+
+
 def linear_velocity_amplitude(height: float, period: float, depth: float, z: float,
                               g: float = 9.81) -> float:
     """Amplitude of the horizontal orbital velocity at z (m, negative below still water)."""
@@ -110,7 +120,8 @@ def linear_elevation(t, x_p, x: float, depth: float, g: float = 9.81, pad: float
     cg = np.full_like(omega, math.sqrt(g * depth))
     cg[1:] = group_velocity(omega[1:], depth, g)
     spec[x / cg > pad * len(t) * dt] = 0.0
-    damping = np.exp(-2.0 * nu * k * k * x / cg)
+    damping = np.ones_like(omega)
+    damping[1:] = viscous_decay(omega[1:], depth, nu, x, g)
     eta = np.fft.irfft(1j * transfer * damping * np.exp(-1j * k * x) * spec, n)
     return eta[: len(t)]
 
@@ -185,19 +196,28 @@ class FileSignal(PaddleSignal):
 
 
 class RegularSignal(PaddleSignal):
-    """Linear piston theory for a regular wave of height H and period T in depth h."""
+    """Linear piston theory for a regular wave of height H and period T in depth h.
+
+    With `target_x` the wave has height H there rather than at the paddle: the paddle makes
+    H / viscous_decay(x) so that a viscosity nu [m^2/s] (the scheme's artificial one) leaves H
+    at x, as a laboratory sets its stroke for the target height at a reference gauge."""
 
     def __init__(self, height: float, period: float, depth: float, ramp: float = 0.0,
-                 second_order: bool = False, g: float = 9.81):
+                 second_order: bool = False, g: float = 9.81, target_x: float | None = None,
+                 nu: float = 0.0):
         self.omega = 2 * math.pi / period
         self.k = float(wavenumber(self.omega, depth, g))
         kh = self.k * depth
         self.transfer = float(piston_transfer(kh))
-        self.stroke_1 = height / self.transfer  # S
+        self.gain = 1.0 if target_x is None else 1.0 / float(
+            viscous_decay(self.omega, depth, nu, target_x, g))
+        self.paddle_height = height * self.gain  # height of the wave leaving the paddle
+        self.stroke_1 = self.paddle_height / self.transfer  # S
         self.ramp = ramp
         # Madsen (1971): second-order stroke that cancels the free second harmonic
-        self.amp_2 = (height ** 2 / (32 * depth) * (3 * math.cosh(kh) / math.sinh(kh) ** 3
-                                                     - 2 / self.transfer)) if second_order else 0.0
+        self.amp_2 = (self.paddle_height ** 2 / (32 * depth)
+                      * (3 * math.cosh(kh) / math.sinh(kh) ** 3 - 2 / self.transfer)
+                      ) if second_order else 0.0
 
     def _raw(self, t):
         w = self.omega
@@ -325,8 +345,9 @@ def write_record(path: str | Path, t, x, header: str = "") -> None:
 
 # ---------------------------------------------------------------------------- from a case
 def from_config(wm: dict, depth: float, g: float, case_dir: Path | None = None,
-                source: str | None = None) -> PaddleSignal:
-    """Build the signal of a case's `wavemaker` section (`source` overrides its source)."""
+                source: str | None = None, nu: float = 0.0) -> PaddleSignal:
+    """Build the signal of a case's `wavemaker` section (`source` overrides its source); nu
+    [m^2/s] is the viscosity a regular wave's `target_x` compensates (the scheme's)."""
     source = source or wm["source"]
     d = wm["depth"] if wm["depth"] is not None else depth
     if source == "file":
@@ -336,7 +357,8 @@ def from_config(wm: dict, depth: float, g: float, case_dir: Path | None = None,
         return FileSignal(p)
     if source == "regular":
         r = wm["regular"]
-        return RegularSignal(r["height"], r["period"], d, r["ramp"], r["second_order"], g)
+        return RegularSignal(r["height"], r["period"], d, r["ramp"], r["second_order"], g,
+                             r["target_x"], nu)
     if source == "focused":
         f = wm["focused"]
         return FocusedSignal(d, f["focus_x"], f["focus_time"], f["crest"], f["f_min"], f["f_max"],
@@ -346,6 +368,7 @@ def from_config(wm: dict, depth: float, g: float, case_dir: Path | None = None,
 
 
 def main(argv=None) -> int:
+    from .case import paddle_signal
     from .config import ConfigError, load_case
 
     ap = argparse.ArgumentParser(prog="python -m taichi_sph.wavemaker",
@@ -356,15 +379,19 @@ def main(argv=None) -> int:
                     help="synthesise this source instead of wavemaker.source")
     ap.add_argument("--dt", type=float, default=0.005, help="sample interval [s] (default 0.005)")
     ap.add_argument("--end-time", type=float, help="last time [s] (default case.end_time)")
+    ap.add_argument("--resolution", type=float, metavar="H_OVER_DX",
+                    help="H/dx: sets the artificial viscosity a regular wave's target_x makes up")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     args = ap.parse_args(argv)
+    sets = args.set + ([f"resolution.h_over_dx={args.resolution!r}"] if args.resolution else [])
     try:
-        cfg = load_case(args.case, args.set)
+        cfg = load_case(args.case, sets)
         g = float(np.linalg.norm(cfg["physics"]["gravity"]))
-        sig = from_config(cfg["wavemaker"], cfg["case"]["reference_depth"], g,
-                          Path(args.case).parent, args.source)
-        t_end = args.end_time if args.end_time is not None else cfg["case"]["end_time"]
         src = args.source or cfg["wavemaker"]["source"]
+        sig = paddle_signal(cfg, g, src)
+        if sig is None:
+            raise WaveMakerError("wavemaker.source 'none': no paddle motion to synthesise")
+        t_end = args.end_time if args.end_time is not None else cfg["case"]["end_time"]
         header = (f"paddle displacement x_p(t) for {cfg['case']['name']} ({src}), written by"
                   f" python -m taichi_sph.wavemaker\ncolumns: t [s], x [m] (piston home = 0)")
         write_paddle_csv(args.out, sig, t_end, args.dt, header)

@@ -78,6 +78,29 @@ def test_regular_paddle_gives_the_target_wave_in_linear_theory():
     assert abs(ratio - np.exp(-2 * nu * k * k * 6.894 / cg)) < 2e-3
 
 
+def test_target_x_makes_up_the_viscous_decay_to_the_target_gauge():
+    """target_x: the stroke is raised so the damped linear wave has the target height there."""
+    nu, x_t = 1.107e-3, 6.894  # the scheme's nu at H/dx = 50 (alpha 0.02, h 0.02 m, c0 22.15 m/s)
+    plain = wm.RegularSignal(0.1, 1.5, 0.5, ramp=3.0)
+    sig = wm.RegularSignal(0.1, 1.5, 0.5, ramp=3.0, target_x=x_t, nu=nu)
+    decay = float(wm.viscous_decay(2 * np.pi / 1.5, 0.5, nu, x_t))
+    assert abs(sig.stroke_1 * decay / plain.stroke_1 - 1) < 1e-14
+    assert 1.05 < sig.gain < 1.06
+    t = np.arange(0.0, 40.0, 0.01)
+    eta = wm.linear_elevation(t, sig.state(t)[0], x_t, 0.5, nu=nu)
+    sel = (t > 20) & (t < 30)
+    assert abs(eta[sel].max() - eta[sel].min() - 0.1) < 4e-4
+    # the case passes the scheme's own nu = alpha h c0 / (2 (d + 2)), so it follows the resolution
+    from taichi_sph.case import paddle_signal
+    gains = [paddle_signal(load_case(ROOT / "configs/regular_h050.yaml",
+                                     [f"resolution.h_over_dx={r}",
+                                      f"wavemaker.regular.target_x={x_t}"]), G).gain
+             for r in (25, 50)]
+    assert abs(math.log(gains[0]) / math.log(gains[1]) - 2) < 1e-9
+    assert abs(gains[1] - 1 / wm.viscous_decay(2 * np.pi / 1.5, 0.5, 0.02 * 0.02 * 22.147 / 8,
+                                               x_t)) < 1e-4
+
+
 def test_madsen_second_order_stroke_is_small_and_positive_here():
     s1 = wm.RegularSignal(0.1, 1.5, 0.5, second_order=False)
     s2 = wm.RegularSignal(0.1, 1.5, 0.5, second_order=True)
