@@ -10,6 +10,8 @@ compares the gauges and velocity probes with linear piston theory:
 - phase: lag of the fitted harmonic behind the linear prediction of the same paddle record
   (taichi_sph.wavemaker.linear_elevation), in seconds;
 - horizontal velocity amplitude at V1 / V2 against linear theory at 0.2 m below still water;
+- whether each window ends before the train's front, reflected at the absorber's entry, can be
+  back at the gauge ((2 x_absorber - x) / c_g; the table flags windows it falls inside);
 - reflection coefficient of the absorber from the R1/R2 gauge pair (Goda & Suzuki 1976) over the
   last two periods of the run, when the reflection from the whole absorber has come back.
 Writes regular_wave_study.png (elevations and velocities against linear theory), .json and .md.
@@ -92,9 +94,11 @@ def analyse(run: Path, cfg: dict) -> dict:
     t_lin = np.arange(0.0, t[-1] + 10.0, 0.005)
     x_lin = sig.state(t_lin)[0]
     res = {"gauges": {}, "velocity": {}}
+    x_abs = min((a["box"][0] for a in cfg["absorbers"]), default=math.inf)
     for g in cfg["probes"]["gauges"]:
         name, x = g["name"], g["x"]
         t0 = ramp + x / cg
+        t_back = (2 * x_abs - x) / cg  # the train's front, reflected at the absorber's entry
         sel = (t >= t0) & (t <= t0 + PERIODS * T)
         if sel.sum() < 20 or t[sel][-1] < t0 + PERIODS * T - 0.1:
             continue
@@ -103,6 +107,8 @@ def analyse(run: Path, cfg: dict) -> dict:
         z_lin = harmonic(t[sel], lin, omega)
         lag = -np.angle(z / z_lin) / omega
         res["gauges"][name] = {"x": x, "window": [t0, t0 + PERIODS * T],
+                               "reflection_back_s": t_back,
+                               "reflection_free": bool(t0 + PERIODS * T <= t_back),
                                "height": 2 * abs(z), "height_error": 2 * abs(z) / H - 1,
                                "period": mean_period(t[sel], gauges[name][sel]),
                                "period_error": mean_period(t[sel], gauges[name][sel]) / T - 1,
@@ -177,13 +183,17 @@ def plot(results: dict, runs: dict, cfg: dict, path: Path) -> None:
 
 def table(results: dict) -> str:
     rows = ["| H/dx | gauge | height [m] | error | artificial-viscosity decay estimate |"
-            " period [s] | error | phase lag [s] |", "|---|---|---|---|---|---|---|---|"]
+            " period [s] | error | phase lag [s] | window [s] (reflection back at) |",
+            "|---|---|---|---|---|---|---|---|---|"]
     for res, r in results.items():
         for name, g in r["gauges"].items():
+            back = g.get("reflection_back_s", math.inf)
+            flag = "" if g.get("reflection_free", True) else ", inside"
             rows.append(f"| {res} | {name} | {g['height']:.4f} | {100 * g['height_error']:+.1f} % |"
                         f" {100 * g['viscous_estimate']:+.1f} % |"
                         f" {g['period']:.4f} | {100 * g['period_error']:+.2f} % |"
-                        f" {g['phase_lag_s']:+.3f} |")
+                        f" {g['phase_lag_s']:+.3f} |"
+                        f" {g['window'][0]:.1f}-{g['window'][1]:.1f} ({back:.1f}{flag}) |")
     rows += ["", "| H/dx | WG3/WG1 | V1 u amplitude (linear) | V2 u amplitude (linear) |"
              " reflection coefficient |", "|---|---|---|---|---|"]
     for res, r in results.items():
