@@ -31,7 +31,10 @@ WG1's five periods end before a reflection can return only in a longer flume, e.
         --set "fluid.0.box=[0.0, 0.0, 20.5, 0.5]" --set "walls.0.box=[-0.3, 0.0, 20.5, 0.9]" \
         --set "absorbers.0.box=[14.85, -0.2, 20.5, 1.2]"
 
-(the reflection from the absorber's entry is back at WG1 at 16.3 s instead of 12.3 s).
+(the reflection from the absorber's entry is back at WG1 at 16.3 s instead of 12.3 s). Add
+`--set wavemaker.regular.target_x=6.894` to ask for the target height at WG1 rather than at the
+paddle (the stroke then makes up the artificial viscosity's decay to WG1; the table's decay
+estimate includes that gain).
 """
 import argparse
 import json
