@@ -139,9 +139,13 @@ def analyse(run: Path, cfg: dict) -> dict:
         det = 2j * math.sin(k * (x2 - x1))
         inc = (z1 * np.exp(1j * k * x2) - z2 * np.exp(1j * k * x1)) / det
         ref = (z2 * np.exp(-1j * k * x1) - z1 * np.exp(-1j * k * x2)) / det
+        # the ramped train's full height must have gone to the absorber and come back
+        back = ramp + (2 * x_abs - min(x1, x2)) / cg
         res["reflection"] = {"window": [float(t[sel][0]), float(t[-1])], "incident_height":
                              2 * abs(inc), "reflected_height": 2 * abs(ref),
-                             "coefficient": abs(ref) / abs(inc)}
+                             "coefficient": abs(ref) / abs(inc),
+                             "full_reflection_back_s": back,
+                             "valid": bool(t[sel][0] >= back)}
     res["target"] = {"height": H, "period": T, "depth": depth, "kh": k * depth}
     return res
 
@@ -203,9 +207,15 @@ def table(results: dict) -> str:
         v = r["velocity"]
         cell = [f"{v[n]['u_amplitude']:.4f} ({v[n]['linear']:.4f}, {100 * v[n]['error']:+.1f} %)"
                 if n in v else "-" for n in ("V1", "V2")]
-        refl = r.get("reflection", {}).get("coefficient")
+        refl = r.get("reflection", {})
+        if "coefficient" not in refl:
+            refl_cell = "-"
+        elif refl.get("valid", True):
+            refl_cell = f"{refl['coefficient']:.3f}"
+        else:
+            refl_cell = f"not back before the run's end ({refl['full_reflection_back_s']:.1f} s)"
         rows.append(f"| {res} | {r.get('wg3_over_wg1', float('nan')):.3f} | {cell[0]} | {cell[1]} |"
-                    f" {'-' if refl is None else f'{refl:.3f}'} |")
+                    f" {refl_cell} |")
     rows += ["", "Issue 3 acceptance (stated for H/dx = 50): WG1 height within 5 %, WG3/WG1 >= 0.93,"
              " period within 1 % (every gauge), V1 u amplitude within 10 %."]
     for res, r in results.items():
