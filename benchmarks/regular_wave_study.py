@@ -214,23 +214,27 @@ def table(results: dict) -> str:
             refl_cell = f"{refl['coefficient']:.3f}"
         else:
             refl_cell = f"not back before the run's end ({refl['full_reflection_back_s']:.1f} s)"
-        rows.append(f"| {res} | {r.get('wg3_over_wg1', float('nan')):.3f} | {cell[0]} | {cell[1]} |"
+        ratio = f"{r['wg3_over_wg1']:.3f}" if "wg3_over_wg1" in r else "-"
+        rows.append(f"| {res} | {ratio} | {cell[0]} | {cell[1]} |"
                     f" {refl_cell} |")
     rows += ["", "Issue 3 acceptance (stated for H/dx = 50): WG1 height within 5 %, WG3/WG1 >= 0.93,"
              " period within 1 % (every gauge), V1 u amplitude within 10 %."]
     for res, r in results.items():
         checks = acceptance(r)
-        rows.append(f"- H/dx = {res}: " + ", ".join(f"{k} {'passes' if v else 'fails'}"
-                                                    for k, v in checks.items()))
+        rows.append(f"- H/dx = {res}: " + ", ".join(
+            f"{k} {'not measured' if v is None else 'passes' if v else 'fails'}"
+            for k, v in checks.items()))
     return "\n".join(rows)
 
 
 def acceptance(r: dict) -> dict:
     g, v = r["gauges"], r["velocity"]
-    return {"WG1 height": "WG1" in g and abs(g["WG1"]["height_error"]) <= 0.05,
-            "WG3/WG1": r.get("wg3_over_wg1", 0.0) >= 0.93,
-            "period": bool(g) and all(abs(q["period_error"]) <= 0.01 for q in g.values()),
-            "V1 amplitude": "V1" in v and abs(v["V1"]["error"]) <= 0.10}
+    """Pass (True), fail (False) or not measured in the run (None) for each criterion."""
+    ratio = r.get("wg3_over_wg1")
+    return {"WG1 height": abs(g["WG1"]["height_error"]) <= 0.05 if "WG1" in g else None,
+            "WG3/WG1": None if ratio is None else ratio >= 0.93,
+            "period": all(abs(q["period_error"]) <= 0.01 for q in g.values()) if g else None,
+            "V1 amplitude": abs(v["V1"]["error"]) <= 0.10 if "V1" in v else None}
 
 
 def main(argv=None) -> int:
