@@ -398,8 +398,11 @@ def main(argv=None) -> int:
     except (ConfigError, WaveMakerError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    gain = getattr(sig, "gain", 1.0)
+    extra = (f"; stroke x{gain:.4f} for the viscous decay to target_x at H/dx ="
+             f" {cfg['resolution']['h_over_dx']:g}" if gain != 1.0 else "")
     print(f"wrote {args.out}: 0..{t_end:g} s every {args.dt:g} s, max |x| ="
-          f" {sig.stroke(t_end):.4f} m")
+          f" {sig.stroke(t_end):.4f} m{extra}")
     return 0
 
 
