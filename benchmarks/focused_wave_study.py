@@ -31,8 +31,7 @@ sys.path.insert(0, str(ROOT))
 
 from taichi_sph import wavemaker as wm  # noqa: E402
 from taichi_sph.config import load_case  # noqa: E402
-from taichi_sph.damping import kinematic_viscosity  # noqa: E402
-from validation.references import load_probe_csv, run_wall_s  # noqa: E402
+from validation.references import load_probe_csv, run_viscosity, run_wall_s  # noqa: E402
 
 T_CHAR = 1.563  # s, the paper's characteristic period (4.2): crests are ~T apart
 CREST_TOL, TIME_TOL = 0.10, 0.05  # issue 3 acceptance at WG1: 10 % crest, 0.05 s timing
@@ -47,11 +46,6 @@ def crests(t, eta, floor: float = 0.02):
     off = np.where(den != 0, 0.5 * (a - c) / np.where(den != 0, den, 1.0), 0.0)
     dt = t[1] - t[0]
     return t[k] + off * dt, b - 0.25 * (a - c) * off
-
-
-def equivalent_viscosity(run: Path, cfg: dict) -> float:
-    info = json.loads((run / "run.json").read_text())
-    return kinematic_viscosity(cfg["scheme"]["alpha"], info["h"], info["c0"], cfg["case"]["dim"])
 
 
 def run_signal(run: Path):
@@ -70,7 +64,7 @@ def analyse(run: Path) -> dict:
     t = gauges["time"]
     t_lin = np.arange(0.0, t[-1] + 20.0, 0.005)
     x_lin = sig.state(t_lin)[0]
-    nu = equivalent_viscosity(run, cfg)
+    nu = run_viscosity(run, cfg)
     out = {"nu_equivalent": nu, "end_time": float(t[-1]), "gauges": {}}
     for gcfg in cfg["probes"]["gauges"]:
         name, x = gcfg["name"], gcfg["x"]

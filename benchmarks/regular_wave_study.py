@@ -50,8 +50,7 @@ sys.path.insert(0, str(ROOT))
 
 from taichi_sph import wavemaker as wm  # noqa: E402
 from taichi_sph.config import load_case  # noqa: E402
-from taichi_sph.damping import kinematic_viscosity  # noqa: E402
-from validation.references import load_probe_csv, run_wall_s  # noqa: E402
+from validation.references import load_probe_csv, run_viscosity, run_wall_s  # noqa: E402
 
 CASE = ROOT / "configs" / "regular_h050.yaml"
 PERIODS = 5
@@ -71,16 +70,10 @@ def mean_period(t, y):
     return float(np.diff(tc).mean()) if len(tc) > 1 else float("nan")
 
 
-def run_viscosity(run: Path, cfg: dict) -> float:
-    """nu = alpha h c0 / (2 (d + 2)) [m^2/s] of the run's artificial viscosity (NUMERICS 2)."""
-    info = json.loads((run / "run.json").read_text())
-    return kinematic_viscosity(cfg["scheme"]["alpha"], info["h"], info["c0"], cfg["case"]["dim"])
-
-
-def viscous_decay(run: Path, cfg: dict, k: float, cg: float, x: float) -> float:
-    """Height ratio a linear wave keeps after travelling x under the artificial viscosity alone:
-    a ~ exp(-2 nu k^2 t), t = x / c_g."""
-    return math.exp(-2 * run_viscosity(run, cfg) * k * k * x / cg)
+def reflection_back(x: float, x_absorber: float, cg: float) -> float:
+    """Time the front of a train started at t = 0, reflected at the absorber's entry x_absorber,
+    can be back at x (travelling at c_g)."""
+    return (2.0 * x_absorber - x) / cg
 
 
 def analyse(run: Path, cfg: dict) -> dict:
@@ -89,8 +82,8 @@ def analyse(run: Path, cfg: dict) -> dict:
     omega = 2 * math.pi / T
     k = float(wm.wavenumber(omega, depth))
     cg = float(wm.group_velocity(omega, depth))
-    sig = wm.RegularSignal(H, T, depth, ramp, reg["second_order"], target_x=reg["target_x"],
-                           nu=run_viscosity(run, cfg))
+    nu = run_viscosity(run, cfg)
+    sig = wm.RegularSignal(H, T, depth, ramp, reg["second_order"], target_x=reg["target_x"], nu=nu)
     gauges = load_probe_csv(run / "probes/gauges.csv")
     vel = load_probe_csv(run / "probes/velocity.csv")
     t = gauges["time"]
@@ -101,7 +94,7 @@ def analyse(run: Path, cfg: dict) -> dict:
     for g in cfg["probes"]["gauges"]:
         name, x = g["name"], g["x"]
         t0 = ramp + x / cg
-        t_back = (2 * x_abs - x) / cg  # the train's front, reflected at the absorber's entry
+        t_back = reflection_back(x, x_abs, cg)
         sel = (t >= t0) & (t <= t0 + PERIODS * T)
         if sel.sum() < 20 or t[sel][-1] < t0 + PERIODS * T - 0.1:
             continue
@@ -116,8 +109,8 @@ def analyse(run: Path, cfg: dict) -> dict:
                                "period": mean_period(t[sel], gauges[name][sel]),
                                "period_error": mean_period(t[sel], gauges[name][sel]) / T - 1,
                                "phase_lag_s": float(lag),
-                               "viscous_estimate": sig.gain * viscous_decay(run, cfg, k, cg, x)
-                               - 1}
+                               "viscous_estimate":
+                                   sig.gain * float(wm.viscous_decay(omega, depth, nu, x)) - 1}
     for v in cfg["probes"]["velocity"]:
         name, (x, y) = v["name"], v["position"]
         t0 = ramp + x / cg
@@ -140,7 +133,7 @@ def analyse(run: Path, cfg: dict) -> dict:
         inc = (z1 * np.exp(1j * k * x2) - z2 * np.exp(1j * k * x1)) / det
         ref = (z2 * np.exp(-1j * k * x1) - z1 * np.exp(-1j * k * x2)) / det
         # the ramped train's full height must have gone to the absorber and come back
-        back = ramp + (2 * x_abs - min(x1, x2)) / cg
+        back = ramp + reflection_back(min(x1, x2), x_abs, cg)
         res["reflection"] = {"window": [float(t[sel][0]), float(t[-1])], "incident_height":
                              2 * abs(inc), "reflected_height": 2 * abs(ref),
                              "coefficient": abs(ref) / abs(inc),

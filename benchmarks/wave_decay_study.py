@@ -30,9 +30,8 @@ sys.path.insert(0, str(ROOT))
 
 from taichi_sph import wavemaker as wm  # noqa: E402
 from taichi_sph.config import load_case  # noqa: E402
-from taichi_sph.damping import kinematic_viscosity  # noqa: E402
-from validation.references import load_probe_csv  # noqa: E402
-from regular_wave_study import harmonic, viscous_decay  # noqa: E402  (same folder)
+from validation.references import load_probe_csv, run_viscosity  # noqa: E402
+from regular_wave_study import harmonic, reflection_back  # noqa: E402  (same folder)
 
 CASE = ROOT / "configs" / "regular_h050.yaml"
 GAUGES = (0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0)
@@ -53,19 +52,13 @@ def flume(length: float, end_time: float) -> list[str]:
     ]
 
 
-def reflection_free_until(x: float, length: float, cg: float) -> float:
-    """Time the first reflection, from the absorber's entry edge, can be back at x."""
-    edge = length - 5.0
-    return (2.0 * edge - x) / cg
-
-
 def analyse(run: Path, cfg: dict, length: float) -> dict:
     reg = cfg["wavemaker"]["regular"]
     depth, H, T, ramp = cfg["case"]["reference_depth"], reg["height"], reg["period"], reg["ramp"]
     omega = 2 * math.pi / T
-    k, cg = float(wm.wavenumber(omega, depth)), float(wm.group_velocity(omega, depth))
+    cg = float(wm.group_velocity(omega, depth))
     info = json.loads((run / "run.json").read_text())
-    nu = kinematic_viscosity(cfg["scheme"]["alpha"], info["h"], info["c0"], cfg["case"]["dim"])
+    nu = run_viscosity(run, cfg)
 
     def height(a):  # twice the amplitude of the harmonic fit over the period from a
         sel = (t >= a) & (t < a + T)
@@ -75,14 +68,14 @@ def analyse(run: Path, cfg: dict, length: float) -> dict:
     rows = []
     for g in cfg["probes"]["gauges"]:
         x = g["x"]
-        t_end = min(t[-1], reflection_free_until(x, length, cg))
+        t_end = min(t[-1], reflection_back(x, length - 5.0, cg))  # absorber: last 5 m
         starts = np.arange(ramp + x / cg + T, t_end - T + 1e-9, T)  # after the front's period
         heights = [height(a) for a in starts]
         if not heights:
             continue
         rows.append({"name": g["name"], "x": x, "height": float(np.mean(heights)),
                      "periods": len(heights), "error": float(np.mean(heights)) / H - 1,
-                     "viscous_estimate": viscous_decay(run, cfg, k, cg, x) - 1})
+                     "viscous_estimate": float(wm.viscous_decay(omega, depth, nu, x)) - 1})
     return {"nu": nu, "alpha": cfg["scheme"]["alpha"], "dx": info["dx"], "gauges": rows,
             "wall_s": info.get("summary", {}).get("run_wall_s")}
 

@@ -153,8 +153,9 @@ def scheme_viscosity(cfg: dict) -> float:
 
 
 def paddle_signal(cfg: dict, g_abs: float, source: str | None = None):
-    """The case's wave-maker signal (None without one; `source` overrides wavemaker.source);
-    record errors become ConfigErrors."""
+    """The case's wave-maker signal (None without one); record errors become ConfigErrors.
+    `source` overrides wavemaker.source (the wavemaker CLI); only without it, i.e. for a run,
+    must a file record cover case.end_time."""
     wm = cfg["wavemaker"]
     if (source or wm["source"]) == "none":
         return None

@@ -27,6 +27,17 @@ def run_wall_s(summary: dict):
     return summary.get("run_wall_s", summary.get("total_wall_s"))  # older runs: the last part
 
 
+def run_viscosity(run_dir, cfg: dict) -> float:
+    """nu = alpha h c0 / (2 (d + 2)) [m^2/s] of a run's artificial viscosity (NUMERICS 2), from
+    its run.json (h, c0) and its case (alpha, dim)."""
+    import json
+
+    from taichi_sph.damping import kinematic_viscosity
+
+    info = json.loads((Path(run_dir) / "run.json").read_text())
+    return kinematic_viscosity(cfg["scheme"]["alpha"], info["h"], info["c0"], cfg["case"]["dim"])
+
+
 def window_mean(t, y, t0: float, t1: float) -> float:
     sel = (t >= t0) & (t <= t1)
     return float(np.mean(y[sel]))
