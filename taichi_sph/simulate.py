@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import sys
 import time
@@ -14,6 +15,9 @@ from pathlib import Path
 
 from . import __version__
 from .config import ConfigError, load_case, with_new_defaults
+from .runtime import ARCHS
+
+ARCH_ENV = "TAICHI_SPH_ARCH"  # backend of every run that does not pass --arch (e.g. the tests)
 
 
 def parse_args(argv=None):
@@ -21,8 +25,8 @@ def parse_args(argv=None):
                                  description="Run a delta+ SPH case.")
     ap.add_argument("case", help="YAML case file (see docs/config.md)")
     ap.add_argument("--out", help="run directory (default: output.dir or runs/<case.name>)")
-    ap.add_argument("--arch", choices=("cpu", "cuda", "vulkan", "auto"),
-                    help="Taichi backend (default: runtime.arch, cpu)")
+    ap.add_argument("--arch", choices=ARCHS,
+                    help=f"Taichi backend (default: ${ARCH_ENV} if set, else runtime.arch, cpu)")
     ap.add_argument("--resolution", type=float, metavar="H_OVER_DX",
                     help="particles per reference depth (resolution.h_over_dx)")
     ap.add_argument("--end-time", type=float, metavar="T", help="simulated end time [s]")
@@ -51,8 +55,11 @@ def resolved_config(args) -> dict:
         overrides.append(f"resolution.h_over_dx={args.resolution!r}")
     if args.end_time is not None:
         overrides.append(f"case.end_time={args.end_time!r}")
-    if args.arch is not None:
-        overrides.append(f"runtime.arch={args.arch}")
+    arch = args.arch or os.environ.get(ARCH_ENV) or None
+    if arch is not None:
+        if arch not in ARCHS:
+            raise ConfigError(f"{ARCH_ENV} = {arch!r}: must be one of {', '.join(ARCHS)}")
+        overrides.append(f"runtime.arch={arch}")
     if args.out is not None:
         overrides.append(f"output.dir={json.dumps(args.out)}")
     return load_case(args.case, overrides)

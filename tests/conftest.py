@@ -1,3 +1,4 @@
+import os
 import sys
 from pathlib import Path
 
@@ -7,6 +8,23 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # the validation package (reference data and metrics)
 
 CONFIGS = ROOT / "configs"
+ARCH_ENV = "TAICHI_SPH_ARCH"  # taichi_sph.simulate's default backend; set by --arch below
+
+
+def pytest_addoption(parser):
+    parser.addoption("--arch", choices=("cpu", "cuda", "vulkan", "auto"),
+                     default=os.environ.get(ARCH_ENV, "cpu"),
+                     help="Taichi backend of every run the tests make (default: cpu)")
+
+
+def pytest_configure(config):
+    # in-process runs and subprocess runs alike take their backend from the environment
+    os.environ[ARCH_ENV] = config.getoption("--arch")
+
+
+def suite_arch() -> str:
+    """The backend the suite runs on."""
+    return os.environ.get(ARCH_ENV, "cpu")
 
 
 def run_case(name: str, out: Path, *sets: str, args=()) -> Path:
@@ -22,7 +40,7 @@ def run_case(name: str, out: Path, *sets: str, args=()) -> Path:
 
 
 @pytest.fixture(scope="session")
-def taichi_cpu():
+def taichi_backend():
     from taichi_sph import runtime
 
-    return runtime.init("cpu", "f64")
+    return runtime.init(suite_arch(), "f64")

@@ -85,6 +85,20 @@ def test_cli_reports_a_mistake_in_one_line_with_exit_2(tmp_path):
     assert "scheme.delta = 'x': must be a number" in res.stderr
 
 
+def test_backend_from_the_environment_is_checked_and_the_flag_wins(monkeypatch):
+    from taichi_sph.simulate import parse_args, resolved_config
+
+    case = str(CONFIGS / "hydrostatic.yaml")
+    monkeypatch.setenv("TAICHI_SPH_ARCH", "tpu")
+    with pytest.raises(ConfigError, match="TAICHI_SPH_ARCH = 'tpu': must be one of cpu, cuda"):
+        resolved_config(parse_args([case]))
+    monkeypatch.setenv("TAICHI_SPH_ARCH", "vulkan")
+    assert resolved_config(parse_args([case]))["runtime"]["arch"] == "vulkan"
+    assert resolved_config(parse_args([case, "--arch", "cpu"]))["runtime"]["arch"] == "cpu"
+    monkeypatch.delenv("TAICHI_SPH_ARCH")
+    assert resolved_config(parse_args([case]))["runtime"]["arch"] == "cpu"
+
+
 def test_extends_merges_mappings_replaces_lists_and_keeps_parent_paths(tmp_path):
     child = tmp_path / "child.yaml"
     child.write_text(f"extends: {CONFIGS / 'focused_h065.yaml'}\ncase: {{name: child}}\n"

@@ -12,7 +12,7 @@ from validation.references import load_probe_csv
 RHO, G = 1000.0, 9.81
 
 
-def store(taichi_cpu, fluid, ghosts, p_fluid, p_ghost, dx, bodies=None):
+def store(taichi_backend, fluid, ghosts, p_fluid, p_ghost, dx, bodies=None):
     from taichi_sph.neighbours import CellGrid
     from taichi_sph.parameters import SchemeParams
     from taichi_sph.particles import Particles
@@ -46,7 +46,7 @@ def lattice(x0, x1, y0, y1, dx):
     return np.column_stack([X.ravel(), Y.ravel()])
 
 
-def test_uniform_pressure_on_a_flat_wall_gives_p_times_length(taichi_cpu):
+def test_uniform_pressure_on_a_flat_wall_gives_p_times_length(taichi_backend):
     """F = -p0 L n: sum_i sum_j V_i V_j 2 p0 grad W = 2 p0 (S(inf) - S(wall)) = -p0 per metre."""
     from taichi_sph.probes import BodyForces
 
@@ -58,7 +58,7 @@ def test_uniform_pressure_on_a_flat_wall_gives_p_times_length(taichi_cpu):
     out = []
     for length in (1.0, 0.6):
         w = wall[wall[:, 0] < length]
-        ps, grid, prm = store(taichi_cpu, fluid, w, np.full(len(fluid), p0), np.full(len(w), p0), dx)
+        ps, grid, prm = store(taichi_backend, fluid, w, np.full(len(fluid), p0), np.full(len(w), p0), dx)
         f = BodyForces(ps, grid, prm, [0], ["wall"])
         out.append(f.sample())
     fy = (out[0][1] - out[1][1]) / 0.4
@@ -66,12 +66,12 @@ def test_uniform_pressure_on_a_flat_wall_gives_p_times_length(taichi_cpu):
     assert abs(out[0][0]) < 1e-6 * p0  # symmetric: no tangential force
 
 
-def test_water_region_sums(taichi_cpu):
+def test_water_region_sums(taichi_backend):
     from taichi_sph.probes import RegionSums
 
     dx = 0.02
     fluid = lattice(0.0, 1.0, 0.0, 0.5, dx)
-    ps, grid, prm = store(taichi_cpu, fluid, np.zeros((0, 2)), np.zeros(len(fluid)), [], dx)
+    ps, grid, prm = store(taichi_backend, fluid, np.zeros((0, 2)), np.zeros(len(fluid)), [], dx)
     fs = np.zeros(ps.capacity, np.int32)
     fs[: len(fluid)] = fluid[:, 1] > 0.5 - dx  # the top row is free surface
     ps.fs.from_numpy(fs)

@@ -30,7 +30,7 @@ def test_tait_eos_round_trip():
 
 
 @pytest.fixture()
-def small_store(taichi_cpu):
+def small_store(taichi_backend):
     from taichi_sph.particles import Particles
 
     return Particles(2, 600, ti.f64)
@@ -101,7 +101,7 @@ def test_float64_positions_keep_small_displacements_far_from_the_origin(small_st
     assert x32 == np.float32(20.0)  # float32 would not have moved at all
 
 
-def test_damping_region_ramps_alpha_and_delta_and_leaves_the_rest_alone(taichi_cpu):
+def test_damping_region_ramps_alpha_and_delta_and_leaves_the_rest_alone(taichi_backend):
     """NUMERICS 6: alpha rises from the scheme's 0.02 to 0.6 over the ramp, smoothly; delta too
     when the region sets it; outside the region both are the scheme's."""
     from taichi_sph.damping import DampingRegions

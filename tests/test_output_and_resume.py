@@ -12,7 +12,7 @@ import meshio
 import numpy as np
 import pytest
 
-from conftest import CONFIGS
+from conftest import CONFIGS, suite_arch
 
 CASE = str(CONFIGS / "hydrostatic.yaml")
 SETS = ["--resolution", "10", "--set", "output.checkpoint_interval=0.1", "--set",
@@ -37,7 +37,8 @@ def full_run(tmp_path_factory):
 def test_run_directory_layout(full_run):
     info = json.loads((full_run / "run.json").read_text())
     assert info["status"] == "complete"
-    assert info["backend"]["arch"] == "cpu" and info["backend"]["positions"] == "f64"
+    assert info["backend"]["positions"] == "f64"
+    assert suite_arch() == "auto" or info["backend"]["arch"] == suite_arch()
     for key in ("dx", "c0", "particles", "versions", "config"):
         assert key in info
     assert info["summary"]["steps"] > 0 and info["summary"]["wall_s"] > 0
