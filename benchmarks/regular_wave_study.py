@@ -1,11 +1,12 @@
 """Regular-wave resolution study (issue 3; paper 4.1, Figs. 2-4).
 
-Runs configs/regular_h050.yaml (H = 0.5 m, T = 1.5 s, wave height 0.1 m) at the given H/dx and
-compares the gauges and velocity probes with linear piston theory:
+Runs configs/regular_h050.yaml (H = 0.5 m, T = 1.5 s, wave height 0.1 m asked for at WG1) at
+the given H/dx and compares the gauges and velocity probes with linear piston theory for the
+case's stroke:
 - wave height at each gauge: harmonic fit at the paddle frequency over five periods that start
-  when the ramped wave train has arrived (ramp + x / c_g); in the case's flume a reflection
-  from the absorber's entry (12.05 m) is back at WG1 from about 12.3 s, inside its 7.9-15.4 s
-  window (see --set below for a flume where it is not);
+  when the ramped wave train has arrived (ramp + x / c_g); in the case's 20.5 m flume a
+  reflection from the absorber's entry (14.85 m) is back at WG1 from 16.3 s, after its
+  7.9-15.4 s window (WG3's 10.9-18.4 s window is reached from 13.3 s: flagged in the table);
 - period: mean interval of zero up-crossings in the same window;
 - phase: lag of the fitted harmonic behind the linear prediction of the same paddle record
   (taichi_sph.wavemaker.linear_elevation), in seconds;
@@ -24,17 +25,14 @@ viscosity out of the flume, so what is left of the height deficit is not viscous
 --absorber-nu NU gives the absorber a kinematic viscosity [m^2/s] instead of alpha = 0.6
 (absorbers[0].nu; 0.066 m^2/s is what alpha = 0.6 is at H/dx = 25), so its absorption does not
 fall as the resolution rises. --end-time shortens the runs (18.5 s is needed for WG3 and the
-reflection; 15.6 s covers WG1 and V1). --set passes further overrides and --tag names the runs;
-WG1's five periods end before a reflection can return only in a longer flume, e.g.
+reflection; 15.6 s covers WG1 and V1). --set passes further overrides and --tag names the runs,
+e.g. plain piston theory (the height asked for at the paddle; the table's decay estimate then
+has no stroke gain in it) in the 17.7 m flume of the first studies, where the
+absorber's reflection is back at WG1 from 12.3 s:
 
-    python benchmarks/regular_wave_study.py --resolutions 50 --end-time 15.5 --tag _long20.5 \
-        --set "fluid.0.box=[0.0, 0.0, 20.5, 0.5]" --set "walls.0.box=[-0.3, 0.0, 20.5, 0.9]" \
-        --set "absorbers.0.box=[14.85, -0.2, 20.5, 1.2]"
-
-(the reflection from the absorber's entry is back at WG1 at 16.3 s instead of 12.3 s). Add
-`--set wavemaker.regular.target_x=6.894` to ask for the target height at WG1 rather than at the
-paddle (the stroke then makes up the artificial viscosity's decay to WG1; the table's decay
-estimate includes that gain).
+    python benchmarks/regular_wave_study.py --resolutions 50 --tag _plain17.7 \
+        --set wavemaker.regular.target_x=null --set "fluid.0.box=[0.0, 0.0, 17.7, 0.5]" \
+        --set "walls.0.box=[-0.3, 0.0, 17.7, 0.9]" --set "absorbers.0.box=[12.05, -0.2, 17.7, 1.2]"
 """
 import argparse
 import json
@@ -206,7 +204,8 @@ def table(results: dict) -> str:
         elif refl.get("valid", True):
             refl_cell = f"{refl['coefficient']:.3f}"
         else:
-            refl_cell = f"not back before the run's end ({refl['full_reflection_back_s']:.1f} s)"
+            refl_cell = (f"not measured: back at R1 from {refl['full_reflection_back_s']:.1f} s, "
+                         f"after the last two periods' start ({refl['window'][0]:.1f} s)")
         ratio = f"{r['wg3_over_wg1']:.3f}" if "wg3_over_wg1" in r else "-"
         rows.append(f"| {res} | {ratio} | {cell[0]} | {cell[1]} |"
                     f" {refl_cell} |")

@@ -1,14 +1,14 @@
 """Where the regular wave loses height: generation or propagation (issue 3; paper 4.1).
 
 Runs the regular wave of configs/regular_h050.yaml (H = 0.5 m, T = 1.5 s, 0.1 m) in a flume of
-its own (20 m by default, the 5 m absorber at its end, a one-period ramp) with gauges from 0.5 m
-to 5 m behind the paddle, and tabulates the steady wave height at each gauge: the harmonic fit at
-the paddle frequency per period, averaged over the periods after the front's (the first period
-of a ramped train overshoots) that end before a reflection from the absorber's entry edge could
-be back (at c_g). Next to it, the decay the artificial viscosity alone predicts
-(nu = alpha h c0 / 8, a ~ exp(-2 nu k^2 x / c_g)). Near the paddle the height tests the
-generation (linear piston theory, evanescent modes gone beyond ~h); its fall along the flume,
-less the viscous estimate, is what the rest of the scheme dissipates.
+its own (20 m by default, the 5 m absorber at its end, a one-period ramp, the plain piston-theory
+stroke) with gauges from 0.5 m to 5 m behind the paddle, and tabulates the steady wave height at
+each gauge: the harmonic fit at the paddle frequency per period, averaged over the periods after
+the front's (the first period of a ramped train overshoots) that end before a reflection from
+the absorber's entry edge could be back (at c_g). Next to it, the decay the artificial viscosity
+alone predicts (nu = alpha h c0 / 8, a ~ exp(-2 nu k^2 x / c_g)). Near the paddle the height
+tests the generation (linear piston theory, evanescent modes gone beyond ~h); its fall along the
+flume, less the viscous estimate, is what the rest of the scheme dissipates.
 
     python benchmarks/wave_decay_study.py [--resolution 25] [--alpha A] [--length 20]
         [--end-time 12] [--set KEY=VALUE ...] [--tag NAME] [--out DIR] [--skip-run]
@@ -39,10 +39,12 @@ GAUGES = (0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0)
 
 def flume(length: float, end_time: float) -> list[str]:
     """The case's flume cut (or stretched) to `length` m, its 5 m absorber (2 m ramp) at the
-    end, a one-period ramp and gauges GAUGES behind the paddle."""
+    end, a one-period ramp, plain piston theory (the height asked for at the paddle, not at
+    WG1 as in the case) and gauges GAUGES behind the paddle."""
     return [
         f"case.end_time={end_time!r}",
         "wavemaker.regular.ramp=1.5",
+        "wavemaker.regular.target_x=null",
         f"fluid.0.box=[0.0, 0.0, {length!r}, 0.5]",
         f"walls.0.box=[-0.3, 0.0, {length!r}, 0.9]",
         f"absorbers.0.box=[{length - 5.0!r}, -0.2, {length!r}, 1.2]",

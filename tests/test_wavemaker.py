@@ -150,7 +150,7 @@ def test_record_shorter_than_the_run_stops_the_case(tmp_path):
     case.write_text(src.replace("  source: regular", "  source: file\n  file: short.csv"))
     cfg = load_case(case)
     with pytest.raises(ConfigError, match=r"wavemaker.file .*covers t = 0\.\.1 s but the run"
-                                          r" needs 0\.\.18\.5 s"):
+                                          r" needs 0\.\.20 s"):
         build(cfg)
 
 
