@@ -87,3 +87,46 @@ def surge_front_error(run_dir, a: float, g: float = 9.81, t_range=(1.0, 2.5)) ->
     rel = (z_sim - ref["Z"][sel]) / ref["Z"][sel]
     return {"T": ref["T"][sel], "Z_exp": ref["Z"][sel], "Z_sim": z_sim,
             "max_rel_error": float(np.abs(rel).max()), "mean_rel_error": float(rel.mean())}
+
+
+def impinging_jet_pressure(y, jet_width: float) -> np.ndarray:
+    """Wall pressure p / (rho U^2 / 2) at distance y from the stagnation point of a 2D jet of
+    width B = `jet_width` and speed U meeting a flat wall head-on (steady, inviscid, weightless).
+
+    Free-streamline (hodograph) solution: along the wall the speed is q = s U and
+    y = (2B / pi) (artanh s + arctan s), so p = (rho U^2 / 2)(1 - s^2); its integral over both
+    sides, rho U^2 B, is the jet's momentum flux. A jet of half width b on a free-slip floor is
+    its upper half (B = 2 b)."""
+    from scipy.optimize import brentq
+
+    def sech2(yy: float) -> float:  # 1 - s^2 with s = tanh(t): exact far up the wall too
+        if yy <= 0.0:
+            return 1.0
+        k = np.pi * yy / (2 * jet_width)  # t + arctan(tanh t) = k, so k - pi/4 < t <= k
+        t = brentq(lambda t: t + np.arctan(np.tanh(t)) - k, max(0.0, k - 1.0), k)
+        return 1.0 / np.cosh(t) ** 2
+
+    return np.array([sech2(float(v)) for v in np.atleast_1d(y)])
+
+
+def jet_impact_errors(run_dir, t_window=(0.6, 1.4)) -> dict:
+    """The jet_impact case against impinging_jet_pressure: mean wall pressure per probe over
+    t_window (steady impingement) and the wall's F_x against the momentum flux rho U^2 b."""
+    import json
+
+    cfg = json.loads((Path(run_dir) / "run.json").read_text())["config"]
+    slug = cfg["fluid"][0]
+    x0, y0, x1, y1 = slug["box"]
+    b, u, rho = y1 - y0, abs(slug["velocity"][0]), cfg["physics"]["water"]["rho0"]
+    q = 0.5 * rho * u * u
+    p = load_probe_csv(Path(run_dir) / "probes/pressure.csv")
+    sel = (p["time"] > t_window[0]) & (p["time"] < t_window[1])
+    probes = {q_["name"]: q_["position"][1] - y0 for q_ in cfg["probes"]["pressure"]}
+    sim = {n: float(p[n][sel].mean() / q) for n in probes}
+    theory = {n: float(impinging_jet_pressure(yy, 2 * b)[0]) for n, yy in probes.items()}
+    f = load_probe_csv(Path(run_dir) / "probes/forces.csv")
+    fsel = (f["time"] > t_window[0]) & (f["time"] < t_window[1])
+    fx = float(next(f[c][fsel].mean() for c in f if c.endswith("_Fx")))
+    return {"y_over_b": {n: yy / b for n, yy in probes.items()}, "sim": sim, "theory": theory,
+            "max_abs_error": max(abs(sim[n] - theory[n]) for n in probes),
+            "fx": fx, "fx_theory": rho * u * u * b, "fx_rel_error": fx / (rho * u * u * b) - 1}
