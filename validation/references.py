@@ -1,6 +1,7 @@
 """Published reference data and the comparisons the validation tests and scripts make."""
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -130,3 +131,40 @@ def jet_impact_errors(run_dir, t_window=(0.6, 1.4)) -> dict:
     return {"y_over_b": {n: yy / b for n, yy in probes.items()}, "sim": sim, "theory": theory,
             "max_abs_error": max(abs(sim[n] - theory[n]) for n in probes),
             "fx": fx, "fx_theory": rho * u * u * b, "fx_rel_error": fx / (rho * u * u * b) - 1}
+
+
+def dambreak_quasi_steady_p1(run_dir, wall_x: float = 3.2196, H: float = 0.6, g: float = 9.81,
+                             rho: float = 1000.0, sensor=(0.07, 0.16),
+                             upstream=(0.09, 0.18)) -> list[dict]:
+    """For each snapshot of a dam-break run: the depth d and mean u of the water arriving at the
+    right wall (`upstream` m from its face) and the P1 they would give as a steady jet
+    (impinging_jet_pressure with B = 2 d, averaged over the sensor, plus the hydrostatic part),
+    next to the run's P1 averaged over +-0.025 s; pressures in rho g H."""
+    import json
+
+    import meshio
+
+    run_dir = Path(run_dir)
+    info = json.loads((run_dir / "run.json").read_text())
+    dx = info["dx"]
+    face = (np.floor(wall_x / dx - 0.5) + 1.0) * dx  # midway between fluid and ghost lattice
+    p = load_probe_csv(run_dir / "probes/pressure.csv")
+    pvd = (run_dir / "snapshots.pvd").read_text()
+    rows = []
+    for t, name in re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', pvd):
+        t = float(t)
+        m = meshio.read(run_dir / name)
+        fl = m.point_data["kind"] == 0
+        x, y, u = m.points[fl, 0], m.points[fl, 1], m.point_data["velocity"][fl, 0]
+        band = (x > face - upstream[1]) & (x < face - upstream[0]) & (y < 0.5 * H)
+        if not band.any():
+            continue
+        d, U = float(y[band].max() + dx / 2), float(u[band].mean())
+        ys = np.linspace(sensor[0], sensor[1], 9)
+        qs = 0.5 * rho * U * U * impinging_jet_pressure(ys, 2 * d).mean()
+        qs += rho * g * np.clip(d - ys, 0.0, None).mean()
+        sel = np.abs(p["time"] - t) < 0.025
+        rows.append({"t": t, "T": t * np.sqrt(g / H), "depth": d, "u": U,
+                     "p1_quasi_steady": float(qs / (rho * g * H)),
+                     "p1_sim": float(p["P1"][sel].mean() / (rho * g * H))})
+    return rows
