@@ -26,12 +26,12 @@ def metrics(run):
 def test_p1_follows_the_steady_jet_value_of_the_arriving_water(run):
     """Once the impact has built up (t sqrt(g/H) 3.0-3.3), P1 is the free-streamline wall
     pressure of the water arriving at the wall, taken as a steady jet, within 0.1 rho g H
-    (measured: 0.03, 0.06); before that it lags, after it the water piling up at the wall adds
+    (measured: 0.01, 0.03); before that it lags, after it the water piling up at the wall adds
     its head (README, dambreak_quasi_steady.md)."""
     rows = [r for r in dambreak_quasi_steady_p1(run) if 2.95 < r["T"] < 3.3]
     assert len(rows) >= 2
     for r in rows:
-        assert abs(r["p1_sim"] - r["p1_quasi_steady"]) < 0.1, rows
+        assert abs(r["p1_sim"] - r["p1_arrived"]) < 0.1, rows
 
 
 def test_impact_arrival_time(metrics):

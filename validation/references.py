@@ -139,7 +139,9 @@ def dambreak_quasi_steady_p1(run_dir, wall_x: float = 3.2196, H: float = 0.6, g:
     """For each snapshot of a dam-break run: the depth d and mean u of the water arriving at the
     right wall (`upstream` m from its face) and the P1 they would give as a steady jet
     (impinging_jet_pressure with B = 2 d, averaged over the sensor, plus the hydrostatic part),
-    next to the run's P1 averaged over +-0.025 s; pressures in rho g H."""
+    next to the run's P1 averaged over +-0.025 s; pressures in rho g H. `p1_arrived` is the
+    steady-jet value of the water that is at the wall at t: the band's value at t - x_b / u,
+    x_b the band's mean distance from the wall (interpolated between snapshots)."""
     import json
 
     import meshio
@@ -167,4 +169,10 @@ def dambreak_quasi_steady_p1(run_dir, wall_x: float = 3.2196, H: float = 0.6, g:
         rows.append({"t": t, "T": t * np.sqrt(g / H), "depth": d, "u": U,
                      "p1_quasi_steady": float(qs / (rho * g * H)),
                      "p1_sim": float(p["P1"][sel].mean() / (rho * g * H))})
+    if rows:
+        ts = np.array([r["t"] for r in rows])
+        qs = np.array([r["p1_quasi_steady"] for r in rows])
+        for r in rows:
+            back = r["t"] - 0.5 * (upstream[0] + upstream[1]) / max(r["u"], 1e-9)
+            r["p1_arrived"] = float(np.interp(back, ts, qs)) if back >= ts[0] else float("nan")
     return rows
