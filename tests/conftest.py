@@ -4,15 +4,17 @@ from pathlib import Path
 
 import pytest
 
+from taichi_sph.runtime import ARCHS
+from taichi_sph.simulate import ARCH_ENV  # its default backend; set by --arch below
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # the validation package (reference data and metrics)
 
 CONFIGS = ROOT / "configs"
-ARCH_ENV = "TAICHI_SPH_ARCH"  # taichi_sph.simulate's default backend; set by --arch below
 
 
 def pytest_addoption(parser):
-    parser.addoption("--arch", choices=("cpu", "cuda", "vulkan", "auto"),
+    parser.addoption("--arch", choices=ARCHS,
                      default=os.environ.get(ARCH_ENV, "cpu"),
                      help="Taichi backend of every run the tests make (default: cpu)")
 

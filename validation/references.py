@@ -1,7 +1,6 @@
 """Published reference data and the comparisons the validation tests and scripts make."""
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 import numpy as np
@@ -117,12 +116,12 @@ def jet_impact_errors(run_dir, t_window=(0.6, 1.4)) -> dict:
 
     cfg = json.loads((Path(run_dir) / "run.json").read_text())["config"]
     slug = cfg["fluid"][0]
-    x0, y0, x1, y1 = slug["box"]
+    _, y0, _, y1 = slug["box"]
     b, u, rho = y1 - y0, abs(slug["velocity"][0]), cfg["physics"]["water"]["rho0"]
     q = 0.5 * rho * u * u
     p = load_probe_csv(Path(run_dir) / "probes/pressure.csv")
     sel = (p["time"] > t_window[0]) & (p["time"] < t_window[1])
-    probes = {q_["name"]: q_["position"][1] - y0 for q_ in cfg["probes"]["pressure"]}
+    probes = {pr["name"]: pr["position"][1] - y0 for pr in cfg["probes"]["pressure"]}
     sim = {n: float(p[n][sel].mean() / q) for n in probes}
     theory = {n: float(impinging_jet_pressure(yy, 2 * b)[0]) for n, yy in probes.items()}
     f = load_probe_csv(Path(run_dir) / "probes/forces.csv")
@@ -133,42 +132,40 @@ def jet_impact_errors(run_dir, t_window=(0.6, 1.4)) -> dict:
             "fx": fx, "fx_theory": rho * u * u * b, "fx_rel_error": fx / (rho * u * u * b) - 1}
 
 
-def dambreak_quasi_steady_p1(run_dir, wall_x: float = 3.2196, H: float = 0.6, g: float = 9.81,
-                             rho: float = 1000.0, sensor=(0.07, 0.16),
-                             upstream=(0.09, 0.18)) -> list[dict]:
+def dambreak_quasi_steady_p1(run_dir, probe: str = "P1", upstream=(0.09, 0.18)) -> list[dict]:
     """For each snapshot of a dam-break run: the depth d and mean u of the water arriving at the
-    right wall (`upstream` m from its face) and the P1 they would give as a steady jet
-    (impinging_jet_pressure with B = 2 d, averaged over the sensor, plus the hydrostatic part),
-    next to the run's P1 averaged over +-0.025 s; pressures in rho g H. `p1_arrived` is the
-    steady-jet value of the water that is at the wall at t: the band's value at t - x_b / u,
-    x_b the band's mean distance from the wall (interpolated between snapshots)."""
-    import json
+    wall of the sensor `probe` (a segment probe on it; `upstream` m from the wall's face) and the
+    pressure they would give the sensor as a steady jet (impinging_jet_pressure with B = 2 d,
+    averaged over the sensor, plus the hydrostatic part), next to the run's reading averaged over
+    +-0.025 s; pressures in rho g H (H = case.reference_depth). `p1_arrived` is the steady-jet
+    value of the water that is at the wall at t: the band's value at t - x_b / u, x_b the band's
+    mean distance from the wall (interpolated between snapshots)."""
+    from viewer.rundir import RunDir
 
-    import meshio
-
-    run_dir = Path(run_dir)
-    info = json.loads((run_dir / "run.json").read_text())
-    dx = info["dx"]
+    rd = RunDir(run_dir)
+    cfg, dx = rd.info["config"], rd.dx()
+    (wall_x, y0), (_, y1) = next(q["segment"] for q in cfg["probes"]["pressure"]
+                                 if q["name"] == probe)
+    H, rho = cfg["case"]["reference_depth"], cfg["physics"]["water"]["rho0"]
+    g = float(np.linalg.norm(cfg["physics"]["gravity"]))
     face = (np.floor(wall_x / dx - 0.5) + 1.0) * dx  # midway between fluid and ghost lattice
-    p = load_probe_csv(run_dir / "probes/pressure.csv")
-    pvd = (run_dir / "snapshots.pvd").read_text()
+    p = rd.probes("pressure")
+    ys = np.linspace(y0, y1, 9)
     rows = []
-    for t, name in re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', pvd):
-        t = float(t)
-        m = meshio.read(run_dir / name)
-        fl = m.point_data["kind"] == 0
-        x, y, u = m.points[fl, 0], m.points[fl, 1], m.point_data["velocity"][fl, 0]
+    for t, path in rd.snapshots():
+        snap = rd.read(path)
+        fl = snap["kind"] == 0
+        (x, y), u = snap["points"][fl].T, snap["velocity"][fl, 0]
         band = (x > face - upstream[1]) & (x < face - upstream[0]) & (y < 0.5 * H)
         if not band.any():
             continue
         d, U = float(y[band].max() + dx / 2), float(u[band].mean())
-        ys = np.linspace(sensor[0], sensor[1], 9)
         qs = 0.5 * rho * U * U * impinging_jet_pressure(ys, 2 * d).mean()
         qs += rho * g * np.clip(d - ys, 0.0, None).mean()
         sel = np.abs(p["time"] - t) < 0.025
         rows.append({"t": t, "T": t * np.sqrt(g / H), "depth": d, "u": U,
                      "p1_quasi_steady": float(qs / (rho * g * H)),
-                     "p1_sim": float(p["P1"][sel].mean() / (rho * g * H))})
+                     "p1_sim": float(p[probe][sel].mean() / (rho * g * H))})
     if rows:
         ts = np.array([r["t"] for r in rows])
         qs = np.array([r["p1_quasi_steady"] for r in rows])
