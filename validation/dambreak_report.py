@@ -42,14 +42,20 @@ def main(argv=None):
                            str(runs[case]), "--arch", a.arch, "--quiet"])
             if rc != 0:
                 return rc
-    m = R.dambreak_metrics(runs["dambreak_buchner"])
-    f = R.surge_front_error(runs["dambreak_square"], a=0.4)
-    d = R.load_probe_csv(runs["dambreak_buchner"] / "probes/pressure.csv")
-    T = d["time"] * np.sqrt(9.81 / 0.6)
+    from viewer.rundir import RunDir
+
+    buchner, square = RunDir(runs["dambreak_buchner"]), RunDir(runs["dambreak_square"])
+    H, rho, g = R.run_scales(buchner)
+    a_sq, _, g_sq = R.run_scales(square)
+    p_ref = rho * g * H
+    m = R.dambreak_metrics(runs["dambreak_buchner"], H=H, g=g, rho=rho)
+    f = R.surge_front_error(runs["dambreak_square"], a=a_sq, g=g_sq)
+    d = buchner.probes("pressure")
+    T = d["time"] * np.sqrt(g / H)
     fig, axs = plt.subplots(1, 3, figsize=(15, 4))
     for ax, name in zip(axs[:2], ("P1", "P2")):
         e = R.load(f"buchner2002_{name}.csv")
-        ax.plot(T, d[name] / (1000 * 9.81 * 0.6), lw=0.8, label=f"δ⁺-SPH H/Δx = {tag}")
+        ax.plot(T, d[name] / p_ref, lw=0.8, label=f"δ⁺-SPH H/Δx = {tag}")
         ax.plot(e["time"], e[name], "k.", ms=3, label="Buchner (2002)")
         ax.set_xlabel("t √(g/H)")
         ax.set_ylabel("p / (ρ g H)")
@@ -57,8 +63,8 @@ def main(argv=None):
         ax.set_xlim(2, 7)
         ax.legend()
     ref = R.load("martin_moyce1952_square.csv")
-    fr = R.load_probe_csv(runs["dambreak_square"] / "probes/front.csv")
-    axs[2].plot(fr["time"] * np.sqrt(9.81 / 0.4), fr["front"] / 0.4, label=f"δ⁺-SPH H/Δx = {tag}")
+    fr = square.probes("front")
+    axs[2].plot(fr["time"] * np.sqrt(g_sq / a_sq), fr["front"] / a_sq, label=f"δ⁺-SPH H/Δx = {tag}")
     axs[2].plot(ref["T"], ref["Z"], "k.", label="Martin & Moyce (1952)")
     axs[2].set_xlabel("t √(g/a)")
     axs[2].set_ylabel("x / a")
@@ -69,7 +75,7 @@ def main(argv=None):
     fig, axs = plt.subplots(1, 3, figsize=(15, 4))
     for ax, (name, mm) in zip(axs, R.DECOURCY_SENSORS.items()):
         e = R.load(f"decourcy2024_wall_{mm}mm.csv")
-        ax.plot(T, R.smooth(T, d[name] / (1000 * 9.81 * 0.6), 0.02), lw=0.8,
+        ax.plot(T, R.smooth(T, d[name] / p_ref, 0.02), lw=0.8,
                 label=f"δ⁺-SPH H/Δx = {tag}")
         ax.plot(e["time"], e[name], "k.", ms=2, label="De Courcy et al. (2024), H/Δx = 400")
         ax.set_xlabel("t √(g/H)")
