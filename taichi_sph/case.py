@@ -206,7 +206,9 @@ def build(cfg: dict) -> Case:
 
     # fluid
     f_pos, f_vel, f_rho, f_phase = [], [], [], []
-    for blk in cfg["fluid"]:
+    for f, blk in enumerate(cfg["fluid"]):
+        if blk["pressure"] == "rotating_square" and dim != 2:
+            raise ConfigError(f"fluid[{f}].pressure = 'rotating_square': only available in 2D")
         lo, hi = _split(blk["box"], dim)
         pts = lattice(lo, hi, dx)
         for slo, shi in solids:  # no fluid inside solid bodies
@@ -222,8 +224,8 @@ def build(cfg: dict) -> Case:
         if omega:
             centre = 0.5 * (lo + hi)
             rel = pts - centre
-            vel[:, 0] += -omega * rel[:, 1]
-            vel[:, 1] += omega * rel[:, 0]
+            vel[:, 0] += -omega * rel[:, -1]  # rotation in the plane of x and the vertical
+            vel[:, -1] += omega * rel[:, 0]
         f_pos.append(pts)
         f_vel.append(vel)
         f_rho.append(eos.density_numpy(p0, rho0, phases[k]["c0"], phases[k]["gamma"]))

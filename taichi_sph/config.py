@@ -92,8 +92,8 @@ FLUID = Section({
     "surface": Key(None, "m", "hydrostatic: free-surface level (default: top of the box)",
                    nullable=True),
     "velocity": Key([0.0, 0.0], "m/s", "initial uniform velocity", "vector", length="dim"),
-    "angular_velocity": Key(0.0, "rad/s", "initial rigid rotation about the box centre"
-                            " (counter-clockwise positive)"),
+    "angular_velocity": Key(0.0, "rad/s", "initial rigid rotation about the box centre in the plane"
+                            " of x and the vertical axis (counter-clockwise positive)"),
 }, "fluid blocks")
 
 PRESSURE_PROBE = Section({
@@ -120,6 +120,8 @@ GAUGE = Section({
     "bottom": Key(0.0, "m", "bed level under the gauge (the water column is traced up from it)"),
     "top": Key(None, "m", "highest level searched (default: still water + reference depth)",
                nullable=True),
+    "y": Key(None, "m", "3D only: spanwise position (default: the middle of the fluid blocks'"
+             " span)", nullable=True),
 }, "wave gauges: free-surface elevation above still water (NUMERICS 10)")
 
 VELOCITY_PROBE = Section({
@@ -353,10 +355,18 @@ def _check_leaf(path: str, key: Key, value: Any, dim: int) -> Any:
     return value
 
 
+def _default(key: Key, dim: int) -> Any:
+    """A key's default; a per-axis vector written for 2D ([x, y], y up) gets a zero y axis in 3D,
+    where z is up."""
+    value = copy.deepcopy(key.default)
+    if key.length == "dim" and dim == 3 and isinstance(value, list) and len(value) == 2:
+        value = [value[0], 0.0, value[1]]
+    return value
+
+
 def _resolve(path: str, node: Any, value: Any, dim: int) -> Any:
     if isinstance(node, Key):
-        return _check_leaf(path, node, copy.deepcopy(node.default) if value is _MISSING else value,
-                           dim)
+        return _check_leaf(path, node, _default(node, dim) if value is _MISSING else value, dim)
     if isinstance(node, ListOf):
         if value is _MISSING or value is None:
             return []
@@ -393,7 +403,7 @@ def with_new_defaults(cfg: dict, node: Any = None, dim: int = 2) -> dict:
         if k in out:
             out[k] = with_new_defaults(out[k], sub, dim)
         elif isinstance(sub, Key) and sub.default is not _REQUIRED:
-            out[k] = _check_leaf(k, sub, copy.deepcopy(sub.default), dim)
+            out[k] = _check_leaf(k, sub, _default(sub, dim), dim)
         elif isinstance(sub, (Section, ListOf)):
             out[k] = with_new_defaults({} if isinstance(sub, Section) else [], sub, dim)
     return out

@@ -1,6 +1,7 @@
 """Live view of a running simulation (`simulate --live`): a Taichi GGUI window showing the
-particles coloured by pressure. Needs a display and Vulkan; where the window cannot open the run
-says so once and carries on without it. Closing the window stops the view, not the run."""
+particles coloured by pressure (a 3D run seen from the side: x and the vertical axis). Needs a
+display and Vulkan; where the window cannot open the run says so once and carries on without it.
+Closing the window stops the view, not the run."""
 
 import numpy as np
 import taichi as ti
@@ -24,8 +25,9 @@ class LiveView:
         self.rgb = ti.Vector.field(3, ti.f32, n)
         self.xy.fill(-10.0)  # unused capacity off screen
         lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+        lo, hi = lo[[0, -1]], hi[[0, -1]]  # x and the vertical axis
         span = float(max(hi[0] - lo[0], (hi[1] - lo[1]) * size[0] / size[1]))
-        self.origin, self.scale = lo[:2], 1.0 / span
+        self.origin, self.scale = lo, 1.0 / span
         self.p_range = p_range
         self.radius = 0.5 / size[0]
 
@@ -33,7 +35,8 @@ class LiveView:
     def _fill(self, ox: ti.f64, oy: ti.f64, scale: ti.f64, p_range: ti.f64, aspect: ti.f64):
         for i in range(self.ps.n[None]):
             x = self.ps.pos[i]
-            self.xy[i] = ti.Vector([(x[0] - ox) * scale, (x[1] - oy) * scale * aspect])
+            self.xy[i] = ti.Vector([(x[0] - ox) * scale,
+                                    (x[self.ps.dim - 1] - oy) * scale * aspect])
             c = ti.Vector([0.55, 0.55, 0.55])
             if self.ps.kind[i] == FLUID:  # blue -> green -> red over [0, p_range]
                 s = ti.min(ti.max(self.ps.p[i] / p_range, 0.0), 1.0)

@@ -118,7 +118,8 @@ class WaveGauges:
     sum S = sum W V drops below 1/2 (S = 1/2 exactly on a flat free surface). Droplets and
     splashes above the first dry level are never seen."""
 
-    def __init__(self, gauges: list[dict], dx: float, still: float, depth: float, dim: int):
+    def __init__(self, gauges: list[dict], dx: float, still: float, depth: float, dim: int,
+                 mid_span: float = 0.0):
         self.names = [g["name"] for g in gauges]
         self.still, self.dz = still, 0.25 * dx
         cols, self.slices = [], []
@@ -128,6 +129,8 @@ class WaveGauges:
             z = np.arange(g["bottom"] + 0.5 * dx, top, self.dz)
             pts = np.zeros((len(z), dim))
             pts[:, 0], pts[:, dim - 1] = g["x"], z
+            if dim == 3:
+                pts[:, 1] = mid_span if g["y"] is None else g["y"]
             cols.append(pts)
             self.slices.append(slice(n0, n0 + len(z)))
             n0 += len(z)
@@ -151,6 +154,16 @@ class WaveGauges:
         return out
 
 
+def fluid_mid_span(cfg: dict) -> float:
+    """3D: the middle of the fluid blocks' extent along y (0 in 2D)."""
+    dim = cfg["case"]["dim"]
+    if dim != 3 or not cfg["fluid"]:
+        return 0.0
+    lo = min(b["box"][1] for b in cfg["fluid"])
+    hi = max(b["box"][1 + dim] for b in cfg["fluid"])
+    return 0.5 * (lo + hi)
+
+
 class PointProbes:
     """Every point-probe family of a case, sampled with one PointSampler call."""
 
@@ -160,7 +173,7 @@ class PointProbes:
         still = pr["still_water_level"] if pr["still_water_level"] is not None else depth
         fams = {"pressure": PressureProbes(pr["pressure"]),
                 "velocity": VelocityProbes(pr["velocity"], dim),
-                "gauges": WaveGauges(pr["gauges"], dx, still, depth, dim)}
+                "gauges": WaveGauges(pr["gauges"], dx, still, depth, dim, fluid_mid_span(cfg))}
         self.families = {k: f for k, f in fams.items() if f.names}
         pts = [f.points for f in self.families.values()]
         points = np.concatenate(pts) if pts else np.zeros((0, dim))
@@ -288,9 +301,19 @@ class FrontProbes:
         return out
 
 
-DIAGNOSTIC_COLUMNS = ("volume", "kinetic_energy", "momentum_x", "momentum_y", "angular_velocity",
-                      "core_angular_velocity", "mean_density", "max_speed", "free_surface",
-                      "interior_voids", "escaped")
+def diagnostic_columns(dim: int) -> list[str]:
+    """Columns of probes/diagnostics.csv; momentum per axis, rotation in the vertical plane."""
+    return (["volume", "kinetic_energy"] + [f"momentum_{c}" for c in "xyz"[:dim]]
+            + ["angular_velocity", "core_angular_velocity", "mean_density", "max_speed",
+               "free_surface", "interior_voids", "escaped"])
+
+
+def _angular_velocity(m, rel, u) -> float:
+    """Rigid-body rate sum m (r x u) / sum m r^2 in the plane of x and the vertical (last) axis
+    (counter-clockwise positive seen with x right and up up)."""
+    cross = rel[:, 0] * u[:, -1] - rel[:, -1] * u[:, 0]
+    inertia = (m * (rel[:, 0] ** 2 + rel[:, -1] ** 2)).sum()
+    return float((m * cross).sum() / inertia) if inertia > 0 else 0.0
 
 
 def diagnostics(state: dict, void_radius: float) -> list[float]:
@@ -300,19 +323,14 @@ def diagnostics(state: dict, void_radius: float) -> list[float]:
     fs = state["fs"][fl] == 1
     centre = (m[:, None] * x).sum(0) / m.sum()
     rel = x - centre
-    lz = (m * (rel[:, 0] * u[:, 1] - rel[:, 1] * u[:, 0])).sum()
-    inertia = (m * (rel[:, 0] ** 2 + rel[:, 1] ** 2)).sum()
     voids, core_omega = 0, 0.0
     if void_radius > 0:
-        dist = np.linalg.norm(rel, axis=1)
-        core = dist < void_radius
+        core = np.linalg.norm(rel, axis=1) < void_radius
         voids = int(np.count_nonzero(fs & core))
-        r2 = (rel[core] ** 2).sum(1)
-        cross = rel[core, 0] * u[core, 1] - rel[core, 1] * u[core, 0]
-        core_omega = float((m[core] * cross).sum() / (m[core] * r2).sum()) if core.any() else 0.0
+        core_omega = _angular_velocity(m[core], rel[core], u[core]) if core.any() else 0.0
     speed = np.linalg.norm(u, axis=1)
-    return [float((m / rho).sum()), float(0.5 * (m * speed ** 2).sum()),
-            float((m * u[:, 0]).sum()), float((m * u[:, 1]).sum()),
-            float(lz / inertia) if inertia > 0 else 0.0, core_omega, float(rho.mean()),
-            float(speed.max()), int(fs.sum()), voids,
-            int(np.count_nonzero(state["kind"] == ESCAPED))]
+    return ([float((m / rho).sum()), float(0.5 * (m * speed ** 2).sum())]
+            + [float(mom) for mom in (m[:, None] * u).sum(0)]
+            + [_angular_velocity(m, rel, u), core_omega, float(rho.mean()),
+               float(speed.max()), int(fs.sum()), voids,
+               int(np.count_nonzero(state["kind"] == ESCAPED))])

@@ -23,8 +23,8 @@ from .integrator import RK4, STAGE_TIME, time_step
 from .neighbours import CellGrid
 from .parameters import SchemeParams
 from .particles import ESCAPED, FLUID, PERSISTENT, Particles
-from .probes import (DIAGNOSTIC_COLUMNS, BodyForces, FrontProbes, PointProbes, RegionSums,
-                     diagnostics)
+from .probes import (BodyForces, FrontProbes, PointProbes, RegionSums,
+                     diagnostic_columns, diagnostics)
 from .progress import Progress
 from .scheme import DeltaPlusScheme
 from .damping import DampingRegions
@@ -211,7 +211,7 @@ class Simulation:
                 [f"{r['name']}_{c}" for r in pr["regions"] for c in ("volume", "particles",
                                                                       "surface")])
         self.csv["diagnostics"] = output.ProbeCSV(self.run_dir / "probes/diagnostics.csv",
-                                                  list(DIAGNOSTIC_COLUMNS))
+                                                  diagnostic_columns(case.dim))
         self.live = None
         if live:
             from .live import LiveView

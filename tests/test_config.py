@@ -115,3 +115,22 @@ def test_extends_merges_mappings_replaces_lists_and_keeps_parent_paths(tmp_path)
     loop.write_text("extends: loop.yaml\n")
     with pytest.raises(ConfigError, match="loop"):
         load_case(loop)
+
+
+def test_three_dimensional_case_defaults_and_two_dimensional_only_features():
+    """dim = 3: per-axis defaults written for (x, y-up) gain a zero y axis, z is up; the 2D-only
+    features stop the build with one line naming them."""
+    from taichi_sph.case import build
+
+    raw = {"case": {"dim": 3}, "fluid": [{"box": [0, 0, 0, 1, 1, 1]}]}
+    cfg = resolve(raw)
+    assert cfg["physics"]["gravity"] == [0.0, 0.0, -9.81]
+    assert cfg["fluid"][0]["velocity"] == [0.0, 0.0, 0.0]
+    with pytest.raises(ConfigError, match=r"physics.gravity.*3 numbers"):
+        resolve({**raw, "physics": {"gravity": [0, -9.81]}})
+    square = {**raw, "fluid": [{"box": [0, 0, 0, 1, 1, 1], "pressure": "rotating_square"}]}
+    with pytest.raises(ConfigError, match=r"fluid\[0\].pressure.*only available in 2D"):
+        build(resolve(square))
+    line = {**raw, "walls": [{"type": "polyline", "points": [[0, 0, 0], [1, 0, 0]]}]}
+    with pytest.raises(ConfigError, match=r"walls\[0\].type.*only available in 2D"):
+        build(resolve(line))

@@ -95,7 +95,8 @@ class Frame:
 
 
 # ---------------------------------------------------------------------------- matplotlib
-def draw_matplotlib(frame: Frame, path: Path, size, vrange, title: str) -> None:
+def draw_matplotlib(frame: Frame, path: Path, size, vrange, title: str,
+                    vertical: str = "y") -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -132,7 +133,7 @@ def draw_matplotlib(frame: Frame, path: Path, size, vrange, title: str) -> None:
     cb.set_label(f"{LABELS[frame.field]} [{UNITS[frame.field]}]")
     ax.set_title(f"{title}    t = {frame.t:.3f} s", fontsize=10)
     ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
+    ax.set_ylabel(f"{vertical} [m]")
     fig.savefig(path, dpi=dpi)
     plt.close(fig)
 
@@ -298,7 +299,7 @@ def render(args) -> list[Path]:
                           args.spacing, size[0])
             path = out / f"{args.field}_{args.view}_{k:05d}.png"
             if backend is None:
-                draw_matplotlib(frame, path, size, vrange, run.name)
+                draw_matplotlib(frame, path, size, vrange, run.name, "z" if run.dim == 3 else "y")
             else:
                 backend.draw(frame, path, vrange, run.name)
             written.append(path)

@@ -65,9 +65,9 @@ class RunDir:
             return float(self.info["dx"])
         raise ViewerError(f"{self.path / 'run.json'}: missing, cannot tell the particle spacing")
 
-    @staticmethod
-    def read(path: Path) -> dict:
-        """Particles of one snapshot: points (n, 2) and the point fields."""
+    def read(self, path: Path) -> dict:
+        """Particles of one snapshot: points (n, 2) and the point fields. A 3D run is shown as
+        its side view: the particle layer nearest the middle of the water's span, in (x, z)."""
         import meshio
 
         if not path.is_file():
@@ -81,7 +81,14 @@ class RunDir:
         for need in ("kind",):
             if need not in data:
                 raise ViewerError(f"{path}: field {need!r} missing")
-        data["points"] = np.asarray(m.points)[:, :2]
+        pts = np.asarray(m.points)
+        if self.dim == 3:
+            keep = mid_span_layer(pts, data["kind"], self.dx())
+            data = {k: v[keep] for k, v in data.items()}
+            pts = pts[keep][:, [0, 2]]
+            if "velocity" in data:
+                data["velocity"] = data["velocity"][:, [0, 2]]
+        data["points"] = pts[:, :2]
         return data
 
     # ------------------------------------------------------------------ probes
@@ -93,6 +100,16 @@ class RunDir:
         if not path.is_file():
             raise ViewerError(f"{path}: no such probe file")
         return read_csv(path)
+
+
+def mid_span_layer(points: np.ndarray, kind: np.ndarray, dx: float) -> np.ndarray:
+    """Mask of the particles (fluid and walls) less than dx/2 along y from the fluid particle
+    nearest the middle of the fluid's extent along y: one particle layer, a 2D side view."""
+    y = points[:, 1]
+    fy = y[kind == 0] if np.any(kind == 0) else y
+    mid = 0.5 * (fy.min() + fy.max())
+    layer = fy[np.argmin(np.abs(fy - mid))]
+    return np.abs(y - layer) < 0.5 * dx
 
 
 def read_csv(path: Path) -> dict[str, np.ndarray]:
