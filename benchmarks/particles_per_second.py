@@ -1,13 +1,13 @@
 """Particle-steps per second of the full delta+ RK4 step (neighbour search, ghosts, RHS, shifting).
 
 python benchmarks/particles_per_second.py [--arch cpu] [--sizes 10000,40000,160000] [--steps N]
-                                          [--json PATH] [--profile]
-Runs the Buchner dam break scaled to about each particle count, warms up (compiles), then times
-`steps` full steps. Prints a table; writes a JSON list of records.
+                                          [--case CASE.yaml] [--json PATH] [--profile]
+Runs the Buchner dam break (or --case, e.g. configs/hydrostatic_3d.yaml for a 3D figure) scaled to
+about each particle count (fluid and ghosts), warms up (compiles), then times `steps` full steps.
+Prints a table; writes a JSON list of records.
 """
 import argparse
 import json
-import math
 import sys
 import time
 from pathlib import Path
@@ -25,6 +25,20 @@ def print_profile(wall: float) -> None:
     print(f"    kernels {total:.2f} s of {wall:.2f} s wall ({100 * total / wall:.0f} %)")
 
 
+def resolution_for(case_path, target: int) -> float:
+    """H/dx at which the case holds about `target` particles (fluid and ghosts): the count
+    scales as (H/dx)^dim; two set-ups (plain numpy, no compile) fix the ratio."""
+    from taichi_sph import case as case_mod
+    from taichi_sph.config import load_case
+
+    cfg = load_case(case_path)
+    res, dim = cfg["resolution"]["h_over_dx"], cfg["case"]["dim"]
+    for _ in range(2):
+        n = case_mod.build(load_case(case_path, [f"resolution.h_over_dx={res}"])).counts["total"]
+        res *= (target / n) ** (1.0 / dim)
+    return res
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--arch", default="cpu")
@@ -32,6 +46,8 @@ def main(argv=None):
     ap.add_argument("--sizes", default="10000,40000,160000")
     ap.add_argument("--steps", type=int, default=50)
     ap.add_argument("--warmup", type=int, default=5)
+    ap.add_argument("--case", default=str(ROOT / "configs/dambreak_buchner.yaml"),
+                    help="case to time (default: the Buchner dam break)")
     ap.add_argument("--json", default=None)
     ap.add_argument("--profile", action="store_true",
                     help="time every kernel of the timed steps and print where the time goes")
@@ -47,10 +63,7 @@ def main(argv=None):
 
     records = []
     for target in [int(s) for s in a.sizes.split(",")]:
-        # fluid 2H x H: n_fluid = 2 (H/dx)^2, plus ~ 4 layers of tank walls
-        res = math.sqrt(target / 2.0) * 0.93
-        cfg = load_case(ROOT / "configs/dambreak_buchner.yaml",
-                        [f"resolution.h_over_dx={res:.3f}"])
+        cfg = load_case(a.case, [f"resolution.h_over_dx={resolution_for(a.case, target):.3f}"])
         solver = Solver(case_mod.build(cfg), info["precision"])
         c0 = time.perf_counter()
         for _ in range(a.warmup):
@@ -67,7 +80,8 @@ def main(argv=None):
         solver.ps.n.to_numpy()
         wall = time.perf_counter() - w0
         n = solver.case.counts["total"]
-        rec = {"particles": n, "fluid": solver.case.counts["fluid"], "steps": a.steps,
+        rec = {"case": cfg["case"]["name"], "dim": cfg["case"]["dim"],
+               "particles": n, "fluid": solver.case.counts["fluid"], "steps": a.steps,
                "wall_s": wall, "particle_steps_per_s": n * a.steps / wall,
                "compile_s": compile_s, "arch": info["arch"], "precision": info["precision"]}
         records.append(rec)

@@ -110,8 +110,9 @@ FRONT_PROBE = Section({
     "band": Key(None, "m", "height of the band above the bottom searched (default 2 dx)",
                 nullable=True, min=0.0, open_min=True),
     "origin": Key(0.0, "m", "x the front is measured from (column's back wall)"),
-    "min_neighbours": Key(8, "-", "fluid neighbours a particle needs to count (drops are ignored)",
-                          "int", min=0),
+    "min_neighbours": Key(8, "-", "fluid neighbours in its kernel support a particle needs to"
+                          " count (drops are ignored; a 3D sheet has ~4x the neighbours of a 2D"
+                          " line)", "int", min=0),
 }, "surge-front position: largest x of connected fluid near the bottom")
 
 GAUGE = Section({

@@ -1,16 +1,17 @@
-"""3D (case.dim = 3): the hydrostatic tank of configs/hydrostatic_3d.yaml at H/dx = 10.
+"""3D (case.dim = 3): the same scheme, walls and probes as in 2D, with z up.
 
-The same scheme, walls and probes as in 2D with z up; the pressure settles to rho0 g (H - z).
-The tolerance (3 % of rho g H below the top three layers) is looser than the 2D test's 2 % at
+The hydrostatic tank of configs/hydrostatic_3d.yaml at H/dx = 10 settles to rho0 g (H - z). The
+tolerance (3 % of rho g H below the top three layers) is looser than the 2D test's 2 % at
 H/dx = 20: at H/dx = 10 the 3D column reads 1.6 % high on average (2D at H/dx = 10: 0.4 %), see
-README "3D"."""
+README "3D". The square column of configs/dambreak_square.yaml, extruded into a free-slip channel
+(tests/cases/dambreak_square_3d.yaml), must collapse as the 2D column does."""
 import math
 
 import numpy as np
 import pytest
 
-from conftest import run_case
-from validation.references import load_probe_csv
+from conftest import ROOT, run_case
+from validation.references import load_probe_csv, surge_front_error
 from viewer.rundir import RunDir
 
 H, RHO, G, DX = 0.2, 1000.0, 9.81, 0.02
@@ -71,3 +72,31 @@ def test_viewer_shows_the_mid_span_layer_from_the_side(run):
     assert pts.shape[1] == 2 and snap["velocity"].shape[1] == 2
     assert fluid.sum() == 100  # one layer of the 10 x 10 x 10 column
     assert pts[fluid, 1].max() == pytest.approx(H - 0.5 * DX)  # second axis is z
+
+
+@pytest.fixture(scope="module")
+def square(tmp_path_factory):
+    from taichi_sph.simulate import main
+
+    out3 = tmp_path_factory.mktemp("square3d")
+    assert main([str(ROOT / "tests/cases/dambreak_square_3d.yaml"), "--out", str(out3),
+                 "--quiet"]) == 0
+    out2 = run_case("dambreak_square", tmp_path_factory.mktemp("square2d"),
+                    "probes.front.0.min_neighbours=0", args=["--resolution", "20",
+                                                             "--end-time", "0.515"])
+    return out3, out2
+
+
+def test_channel_collapse_reproduces_the_two_dimensional_front(square):
+    """Free-slip side walls: the 3D leading edge runs with the 2D one (measured: within 1.1 %
+    over t sqrt(g/a) = 1-2.5) and, like it, ahead of Martin & Moyce."""
+    out3, out2 = square
+    lead3 = load_probe_csv(out3 / "probes/front.csv")
+    lead2 = load_probe_csv(out2 / "probes/front.csv")
+    T = lead2["time"] * math.sqrt(G / 0.4)
+    sel = (T >= 1.0) & (T <= 2.5)
+    z3 = np.interp(lead2["time"][sel], lead3["time"], lead3["lead"])
+    rel = np.abs(z3 / lead2["front"][sel] - 1.0)
+    assert rel.max() < 0.03, f"3D leading edge {rel.max():.3f} off the 2D one"
+    front = surge_front_error(out3, a=0.4)
+    assert 0.0 < front["mean_rel_error"] and front["max_rel_error"] < 0.15, front
