@@ -60,18 +60,19 @@ class GhostBoundary:
                 sw = 0.0
                 sp = 0.0
                 srho = ti.Vector.zero(self.ps.real, self.ps.dim)
-                for r in ti.static(range(self.grid.n_rows)):
-                    lo, hi = self.grid.row_span(cw, r)
-                    for k in range(lo, hi):
-                        f = self.grid.ids[k]
-                        if self.ps.kind[f] == FLUID:
-                            r_wf = ti.cast(xw - self.ps.pos[f], self.ps.real)
-                            d2 = r_wf.dot(r_wf)
-                            if d2 < two_h2:
-                                wgt = K.w(ti.sqrt(d2), h, a_d)
-                                sw += wgt
-                                sp += self.ps.p[f] * wgt
-                                srho += self.ps.rho[f] * r_wf * wgt
+                for ro in range(self.grid.n_outer):
+                    for ri in ti.static(range(self.grid.n_inner)):
+                        lo, hi = self.grid.row_span(cw, ro, ri)
+                        for k in range(lo, hi):
+                            f = self.grid.ids[k]
+                            if self.ps.kind[f] == FLUID:
+                                r_wf = ti.cast(xw - self.ps.pos[f], self.ps.real)
+                                d2 = r_wf.dot(r_wf)
+                                if d2 < two_h2:
+                                    wgt = K.w(ti.sqrt(d2), h, a_d)
+                                    sw += wgt
+                                    sp += self.ps.p[f] * wgt
+                                    srho += self.ps.rho[f] * r_wf * wgt
                 pw = 0.0
                 if sw > 0.0:
                     pw = (sp + (g - self.ps.body_acc[self.ps.body[w]]).dot(srho)) / sw

@@ -61,21 +61,23 @@ class FreeSurface:
                     xi = self.ps.pos[i]
                     target = xi + ti.cast(h * n, ti.f64)
                     ci = self.grid.cell_coords(xi)
-                    for r in ti.static(range(self.grid.n_rows)):
-                        lo, hi = self.grid.row_span(ci, r)
-                        for k in range(lo, hi):
-                            j = self.grid.ids[k]
-                            if j != i and (self.ps.kind[j] != FLUID or self.ps.phase[j] == self.ps.phase[i]):
-                                r_ji = ti.cast(self.ps.pos[j] - xi, self.ps.real)
-                                r_jt = ti.cast(self.ps.pos[j] - target, self.ps.real)
-                                d = r_ji.norm()
-                                if d < 2.0 * h:
-                                    if d >= ti.sqrt(2.0) * h:
-                                        if r_jt.norm() < h:
+                    for ro in range(self.grid.n_outer):
+                        for ri in ti.static(range(self.grid.n_inner)):
+                            lo, hi = self.grid.row_span(ci, ro, ri)
+                            for k in range(lo, hi):
+                                j = self.grid.ids[k]
+                                same = self.ps.kind[j] != FLUID or self.ps.phase[j] == self.ps.phase[i]
+                                if j != i and same:
+                                    r_ji = ti.cast(self.ps.pos[j] - xi, self.ps.real)
+                                    r_jt = ti.cast(self.ps.pos[j] - target, self.ps.real)
+                                    d = r_ji.norm()
+                                    if d < 2.0 * h:
+                                        if d >= ti.sqrt(2.0) * h:
+                                            if r_jt.norm() < h:
+                                                fs = 0
+                                        elif ti.static(self.ps.dim == 2):
+                                            if ti.abs(n.dot(r_jt)) + ti.abs(tau.dot(r_jt)) < h:
+                                                fs = 0
+                                        elif r_jt.norm() < h:
                                             fs = 0
-                                    elif ti.static(self.ps.dim == 2):
-                                        if ti.abs(n.dot(r_jt)) + ti.abs(tau.dot(r_jt)) < h:
-                                            fs = 0
-                                    elif r_jt.norm() < h:
-                                        fs = 0
                 self.ps.fs[i] = fs

@@ -10,7 +10,6 @@ Inside a cell particles are ordered by (sub-cell, index), which makes the order,
 over neighbours, independent of thread scheduling: runs are bit-reproducible on the CPU.
 """
 
-import itertools
 import math
 
 import numpy as np
@@ -57,9 +56,12 @@ class CellGrid:
         self.ncell[None] = self.n_cells
         # scratch copies for reordering, one per persistent field
         self._tmp = {name: self._like(getattr(particles, name)) for name in PERSISTENT}
-        # row offsets over the axes other than x: (2 reach + 1)^(d-1) contiguous ranges
-        self.rows = [list(o) for o in itertools.product(range(-reach, reach + 1), repeat=dim - 1)]
-        self.n_rows = len(self.rows)
+        # rows of cells along x, (2 reach + 1)^(d-1) contiguous ranges: loops run over them as
+        #   for ro in range(n_outer): for ri in ti.static(range(n_inner)): row_span(c, ro, ri)
+        # ri (the vertical offset) unrolled, ro (3D: the y offset) a runtime loop, so a 3D kernel
+        # holds 5 copies of its neighbour-loop body, not 25 (compile time); in 2D n_outer = 1
+        self.n_inner = 2 * reach + 1
+        self.n_outer = 2 * reach + 1 if dim == 3 else 1
 
     @staticmethod
     def _like(f):
@@ -80,14 +82,17 @@ class CellGrid:
         return idx
 
     @ti.func
-    def row_span(self, c, r: ti.template()):
-        """Sorted-index range [lo, hi) of row `r` (2 reach + 1 cells along x) around cell c."""
+    def row_span(self, c, ro, ri: ti.template()):
+        """Sorted-index range [lo, hi) of the row (2 reach + 1 cells along x) around cell c
+        offset by ri - reach along the vertical axis and, in 3D, by ro - reach along y."""
         d = self.dims[None]
         lo, hi = 0, 0
         inside = True
         cc = c
+        cc[self.dim - 1] = c[self.dim - 1] + ti.static(ri - self.reach)
+        if ti.static(self.dim == 3):
+            cc[1] = c[1] + ro - self.reach
         for a in ti.static(range(1, self.dim)):
-            cc[a] = c[a] + ti.static(self.rows[r][a - 1])
             if cc[a] < 0 or cc[a] >= d[a]:
                 inside = False
         if inside:

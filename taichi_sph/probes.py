@@ -59,19 +59,20 @@ class PointSampler:
             x = self.points[q]
             acc = ti.Vector.zero(self.ps.real, self.ps.dim + 2)
             cq = self.grid.cell_coords(x)
-            for r in ti.static(range(self.grid.n_rows)):
-                lo, hi = self.grid.row_span(cq, r)
-                for k in range(lo, hi):
-                    j = self.grid.ids[k]
-                    if self.ps.kind[j] == FLUID and (self.water_only[q] == 0
-                                                     or self.ps.phase[j] == WATER):
-                        d = ti.cast((self.ps.pos[j] - x).norm(), self.ps.real)
-                        if d < 2.0 * h:
-                            wv = K.w(d, h, a_d) * self.ps.mass[j] / self.ps.rho[j]
-                            acc[0] += wv
-                            acc[1] += wv * self.ps.p[j]
-                            for a in ti.static(range(self.ps.dim)):
-                                acc[2 + a] += wv * self.ps.vel[j][a]
+            for ro in range(self.grid.n_outer):
+                for ri in ti.static(range(self.grid.n_inner)):
+                    lo, hi = self.grid.row_span(cq, ro, ri)
+                    for k in range(lo, hi):
+                        j = self.grid.ids[k]
+                        if self.ps.kind[j] == FLUID and (self.water_only[q] == 0
+                                                         or self.ps.phase[j] == WATER):
+                            d = ti.cast((self.ps.pos[j] - x).norm(), self.ps.real)
+                            if d < 2.0 * h:
+                                wv = K.w(d, h, a_d) * self.ps.mass[j] / self.ps.rho[j]
+                                acc[0] += wv
+                                acc[1] += wv * self.ps.p[j]
+                                for a in ti.static(range(self.ps.dim)):
+                                    acc[2 + a] += wv * self.ps.vel[j][a]
             self.sums[q] = acc
 
     def sample(self) -> np.ndarray:
@@ -215,17 +216,18 @@ class BodyForces:
                 xi = self.ps.pos[i]
                 v_i = self.ps.mass[i] / self.ps.rho[i]
                 ci = self.grid.cell_coords(xi)
-                for r in ti.static(range(self.grid.n_rows)):
-                    lo, hi = self.grid.row_span(ci, r)
-                    for k in range(lo, hi):
-                        j = self.grid.ids[k]
-                        if self.ps.kind[j] != FLUID:
-                            r_ji = ti.cast(self.ps.pos[j] - xi, self.ps.real)
-                            d = r_ji.norm()
-                            if 0.0 < d < 2.0 * h:
-                                gw = K.grad_factor(d, h, a_d) * r_ji
-                                f = v_i * self.ps.mass[j] * (self.ps.p[i] + self.ps.p[j]) * gw
-                                self.force[self.ps.body[j]] += ti.cast(f, ti.f64)
+                for ro in range(self.grid.n_outer):
+                    for ri in ti.static(range(self.grid.n_inner)):
+                        lo, hi = self.grid.row_span(ci, ro, ri)
+                        for k in range(lo, hi):
+                            j = self.grid.ids[k]
+                            if self.ps.kind[j] != FLUID:
+                                r_ji = ti.cast(self.ps.pos[j] - xi, self.ps.real)
+                                d = r_ji.norm()
+                                if 0.0 < d < 2.0 * h:
+                                    gw = K.grad_factor(d, h, a_d) * r_ji
+                                    f = v_i * self.ps.mass[j] * (self.ps.p[i] + self.ps.p[j]) * gw
+                                    self.force[self.ps.body[j]] += ti.cast(f, ti.f64)
 
     def sample(self) -> list[float]:
         """F_x, F_y (, F_z) of each logged body, in order."""

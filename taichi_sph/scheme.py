@@ -89,21 +89,22 @@ class DeltaPlusScheme:
                 sum_drho = ti.Vector.zero(self.ps.real, self.ps.dim)
                 n_fluid = 0
                 ci = self.grid.cell_coords(xi)
-                for r in ti.static(range(self.grid.n_rows)):
-                    lo, hi = self.grid.row_span(ci, r)
-                    for k in range(lo, hi):
-                        j = self.grid.ids[k]
-                        if j != i and (self.ps.kind[j] != FLUID or self.ps.phase[j] == ph):
-                            r_ji = ti.cast(self.ps.pos[j] - xi, self.ps.real)
-                            d2 = r_ji.dot(r_ji)
-                            if d2 < 4.0 * h * h:
-                                rho_j, v_j = self.neighbour_density_volume(j, ph)
-                                gw = K.grad_factor(ti.sqrt(d2), h, a_d) * r_ji * v_j
-                                m += r_ji.outer_product(gw)
-                                sum_gw += gw
-                                sum_drho += (rho_j - rho_i) * gw
-                                if self.ps.kind[j] == FLUID:
-                                    n_fluid += 1
+                for ro in range(self.grid.n_outer):
+                    for ri in ti.static(range(self.grid.n_inner)):
+                        lo, hi = self.grid.row_span(ci, ro, ri)
+                        for k in range(lo, hi):
+                            j = self.grid.ids[k]
+                            if j != i and (self.ps.kind[j] != FLUID or self.ps.phase[j] == ph):
+                                r_ji = ti.cast(self.ps.pos[j] - xi, self.ps.real)
+                                d2 = r_ji.dot(r_ji)
+                                if d2 < 4.0 * h * h:
+                                    rho_j, v_j = self.neighbour_density_volume(j, ph)
+                                    gw = K.grad_factor(ti.sqrt(d2), h, a_d) * r_ji * v_j
+                                    m += r_ji.outer_product(gw)
+                                    sum_gw += gw
+                                    sum_drho += (rho_j - rho_i) * gw
+                                    if self.ps.kind[j] == FLUID:
+                                        n_fluid += 1
                 lam = smallest_eigenvalue(m)
                 # renormalise only where M is well conditioned: in films and drops
                 # (lambda <= lambda_surface) M^-1 amplifies noise into <grad rho> and the normals
@@ -136,38 +137,39 @@ class DeltaPlusScheme:
                 in_sf = self.ps.fs[i]
                 wall_dir = ti.Vector.zero(self.ps.real, self.ps.dim)
                 ci = self.grid.cell_coords(xi)
-                for r in ti.static(range(self.grid.n_rows)):
-                    lo, hi = self.grid.row_span(ci, r)
-                    for k in range(lo, hi):
-                        j = self.grid.ids[k]
-                        if j == i:
-                            continue
-                        r_ji = ti.cast(self.ps.pos[j] - xi, self.ps.real)
-                        d2 = r_ji.dot(r_ji)
-                        if d2 >= 4.0 * h * h:
-                            continue
-                        rho_j, v_j = self.neighbour_density_volume(j, ph)
-                        d = ti.sqrt(d2)
-                        gw = K.grad_factor(d, h, a_d) * r_ji
-                        u_ji = self.ps.vel[j] - ui
-                        ghost = self.ps.kind[j] != FLUID
-                        same = ghost or self.ps.phase[j] == ph
-                        if ghost:
-                            wall_dir += gw * v_j
-                        drho_cont += continuity(rho_i, u_ji, gw, v_j)
-                        sum_pgw += self.ps.p[j] * gw * v_j
-                        sum_gw += gw * v_j
-                        if same:
-                            grad_rho_j = grad_rho_i  # ghosts take <grad rho>_i (NUMERICS 8)
-                            if not ghost:
-                                grad_rho_j = self.ps.grad_rho[j]
-                                visc += artificial_viscosity(u_ji, r_ji, d2, gw, v_j)
-                                if self.ps.fs[j] == 1:
-                                    in_sf = 1
-                            drho_diff += density_diffusion(rho_j - rho_i, grad_rho_i, grad_rho_j,
-                                                           r_ji, d2, gw, v_j)
-                            if with_shift:
-                                shift_sum += shifting_weight(K.w(d, h, a_d), self.prm) * gw * v_j
+                for ro in range(self.grid.n_outer):
+                    for ri in ti.static(range(self.grid.n_inner)):
+                        lo, hi = self.grid.row_span(ci, ro, ri)
+                        for k in range(lo, hi):
+                            j = self.grid.ids[k]
+                            if j == i:
+                                continue
+                            r_ji = ti.cast(self.ps.pos[j] - xi, self.ps.real)
+                            d2 = r_ji.dot(r_ji)
+                            if d2 >= 4.0 * h * h:
+                                continue
+                            rho_j, v_j = self.neighbour_density_volume(j, ph)
+                            d = ti.sqrt(d2)
+                            gw = K.grad_factor(d, h, a_d) * r_ji
+                            u_ji = self.ps.vel[j] - ui
+                            ghost = self.ps.kind[j] != FLUID
+                            same = ghost or self.ps.phase[j] == ph
+                            if ghost:
+                                wall_dir += gw * v_j
+                            drho_cont += continuity(rho_i, u_ji, gw, v_j)
+                            sum_pgw += self.ps.p[j] * gw * v_j
+                            sum_gw += gw * v_j
+                            if same:
+                                grad_rho_j = grad_rho_i  # ghosts take <grad rho>_i (NUMERICS 8)
+                                if not ghost:
+                                    grad_rho_j = self.ps.grad_rho[j]
+                                    visc += artificial_viscosity(u_ji, r_ji, d2, gw, v_j)
+                                    if self.ps.fs[j] == 1:
+                                        in_sf = 1
+                                drho_diff += density_diffusion(rho_j - rho_i, grad_rho_i, grad_rho_j,
+                                                               r_ji, d2, gw, v_j)
+                                if with_shift:
+                                    shift_sum += shifting_weight(K.w(d, h, a_d), self.prm) * gw * v_j
                 alpha_i, delta_i = self.damping.coefficients(xi, alpha, delta)  # NUMERICS 6
                 use_difference = tic == 1 and p_i < 0.0 and in_sf == 0
                 grad_p = tic_pressure_gradient(p_i, sum_pgw, sum_gw, use_difference)

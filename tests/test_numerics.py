@@ -36,19 +36,20 @@ def small_store(taichi_backend):
     return Particles(2, 600, ti.f64)
 
 
-@pytest.mark.parametrize("reach", [1, 2, 3])
-def test_cell_grid_finds_exactly_the_brute_force_pairs(small_store, reach):
+@pytest.mark.parametrize("dim, reach", [(2, 1), (2, 2), (2, 3), (3, 2)])
+def test_cell_grid_finds_exactly_the_brute_force_pairs(taichi_backend, dim, reach):
     """Cells 2h / reach wide (the solver uses reach 2) see every pair within 2h, and no other."""
     from taichi_sph.neighbours import CellGrid
+    from taichi_sph.particles import Particles
 
     rng = np.random.default_rng(1)
-    n, h = 500, 0.05
-    pos = rng.uniform(0, 1, (n, 2))
-    ps = small_store
-    ps.load({"pos": pos, "vel": np.zeros((n, 2)), "rho": np.ones(n), "mass": np.ones(n),
+    n, h = 500, 0.05 if dim == 2 else 0.1
+    pos = rng.uniform(0, 1, (n, dim))
+    ps = Particles(dim, 600, ti.f64)
+    ps.load({"pos": pos, "vel": np.zeros((n, dim)), "rho": np.ones(n), "mass": np.ones(n),
              "kind": np.zeros(n, np.int32), "phase": np.zeros(n, np.int32),
              "body": -np.ones(n, np.int32), "pos_init": pos, "pid": np.arange(n, dtype=np.int32)})
-    grid = CellGrid(ps, [0, 0], [1, 1], 2 * h, reach)
+    grid = CellGrid(ps, [0] * dim, [1] * dim, 2 * h, reach)
     counts = ti.field(ti.i32, ps.capacity)
 
     @ti.kernel
@@ -56,12 +57,13 @@ def test_cell_grid_finds_exactly_the_brute_force_pairs(small_store, reach):
         for i in range(ps.n[None]):
             c = grid.cell_coords(ps.pos[i])
             m = 0
-            for r in ti.static(range(grid.n_rows)):
-                lo, hi = grid.row_span(c, r)
-                for k in range(lo, hi):
-                    j = grid.ids[k]
-                    if j != i and (ps.pos[j] - ps.pos[i]).norm() < 2 * h:
-                        m += 1
+            for ro in range(grid.n_outer):
+                for ri in ti.static(range(grid.n_inner)):
+                    lo, hi = grid.row_span(c, ro, ri)
+                    for k in range(lo, hi):
+                        j = grid.ids[k]
+                        if j != i and (ps.pos[j] - ps.pos[i]).norm() < 2 * h:
+                            m += 1
             counts[i] = m
 
     assert grid.build() == -1
