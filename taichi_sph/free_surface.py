@@ -4,7 +4,7 @@ lambda_i is the smallest eigenvalue of M_i = sum_j r_ji (x) grad_i W_ij V_j (sam
 lambda <= 0.2 is free surface, lambda > 0.75 interior, in between the scan test decides.
 Scan test (Marrone 2010): i is free surface unless a neighbour j lies in the cone above it,
   |r_ji| >= sqrt(2) h and |r_j - T| < h,  or  |r_ji| < sqrt(2) h and |n.r_jT| + |tau.r_jT| < h,
-with T = r_i + h n_i. (NUMERICS.md writes r_ji in the second test; Marrone's paper uses r_jT, as
+with T = r_i + h n_i; in 3D |tau.r_jT| is the length of r_jT's part normal to n. (NUMERICS.md writes r_ji in the second test; Marrone's paper uses r_jT, as
 here: with r_ji any close neighbour in any direction would veto the free surface.)
 """
 
@@ -78,6 +78,8 @@ class FreeSurface:
                                         elif ti.static(self.ps.dim == 2):
                                             if ti.abs(n.dot(r_jt)) + ti.abs(tau.dot(r_jt)) < h:
                                                 fs = 0
-                                        elif r_jt.norm() < h:
-                                            fs = 0
+                                        else:  # the same test about the axis n in 3D
+                                            nt = n.dot(r_jt)
+                                            if ti.abs(nt) + (r_jt - nt * n).norm() < h:
+                                                fs = 0
                 self.ps.fs[i] = fs

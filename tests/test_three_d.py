@@ -65,6 +65,19 @@ def test_probes_read_the_still_water(run):
     assert abs(g["G"][late].mean()) < 0.5 * DX
 
 
+def test_free_surface_is_the_top_layer_up_to_the_walls(run):
+    """Marrone's scan test about the axis n in 3D: the whole top layer of the still column is
+    free surface, the particles touching the side walls included (a spherical test region around
+    T = x + h n instead let the ghosts above the water veto 36 of the 100), and nothing below."""
+    import meshio
+
+    m = meshio.read(sorted((run / "snapshots").glob("*.vtu"))[0])
+    fl = m.point_data["kind"] == 0
+    z, fs = m.points[fl, 2], m.point_data["free_surface"][fl]
+    top = z > H - DX
+    assert top.sum() == 100 and fs[top].sum() == 100 and fs[~top].sum() == 0
+
+
 def test_viewer_shows_the_mid_span_layer_from_the_side(run):
     rd = RunDir(run)
     snap = rd.read(rd.snapshots()[0][1])
