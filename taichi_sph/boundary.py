@@ -60,7 +60,10 @@ class GhostBoundary:
                 sw = 0.0
                 sp = 0.0
                 srho = ti.Vector.zero(self.ps.real, self.ps.dim)
-                for ro in range(self.grid.n_outer):
+                # dry ghosts (no fluid in the surrounding cells: most of a 3D flume's side walls)
+                # skip the neighbour loop; they get p = 0 as the loop would give them
+                n_outer = self.grid.n_outer if self.grid.fluid_nearby(cw) else 0
+                for ro in range(n_outer):
                     for ri in ti.static(range(self.grid.n_inner)):
                         lo, hi = self.grid.row_span(cw, ro, ri)
                         for k in range(lo, hi):

@@ -42,6 +42,7 @@ class CellGrid:
         self.ncell = ti.field(ti.i32, shape=())
         self.start = ti.field(ti.i32, cap_cells + 1)
         self.cursor = ti.field(ti.i32, cap_cells + 1)
+        self.fluid_count = ti.field(ti.i32, cap_cells + 1)  # fluid particles per cell
         self.block_sum = ti.field(ti.i32, self.n_blocks_cap + 1)
         cap = particles.capacity
         self.ids = ti.field(ti.i32, cap)
@@ -104,6 +105,30 @@ class CellGrid:
             hi = self.start[self.flat(c1) + 1]
         return lo, hi
 
+    @ti.func
+    def fluid_nearby(self, c):
+        """Whether any fluid particle lies in the (2 reach + 1)^d cells around cell c (every
+        fluid neighbour within 2h does)."""
+        d = self.dims[None]
+        found = False
+        for ro in range(self.n_outer):
+            for ri in ti.static(range(self.n_inner)):
+                cc = c
+                cc[self.dim - 1] = c[self.dim - 1] + ti.static(ri - self.reach)
+                if ti.static(self.dim == 3):
+                    cc[1] = c[1] + ro - self.reach
+                inside = True
+                for a in ti.static(range(1, self.dim)):
+                    if cc[a] < 0 or cc[a] >= d[a]:
+                        inside = False
+                if inside:
+                    x0 = ti.max(c[0] - self.reach, 0)
+                    for x in range(x0, ti.min(c[0] + self.reach, d[0] - 1) + 1):
+                        cc[0] = x
+                        if self.fluid_count[self.flat(cc)] > 0:
+                            found = True
+        return found
+
     # ------------------------------------------------------------------ kernels
     @ti.kernel
     def _bin(self, remove_escaped: ti.i32):
@@ -115,6 +140,7 @@ class CellGrid:
         self.escaped_last[None] = -1
         for c in range(nc + 2):
             self.cursor[c] = 0
+            self.fluid_count[c] = 0
         for i in range(n):
             x = self.ps.pos[i]
             rel = (x - self.lo[None]) * self.inv_cs[None]
@@ -152,6 +178,8 @@ class CellGrid:
             self.cell[i] = c
             self.sub[i] = s
             ti.atomic_add(self.cursor[c], 1)
+            if self.ps.kind[i] == FLUID:
+                ti.atomic_add(self.fluid_count[c], 1)
         # exclusive prefix sum of the counts: per block, over blocks, then offsets
         # (cells 0..nc, the last one holding escaped particles; start[nc + 1] = n)
         nb = (nc + 1 + SCAN_BLOCK) // SCAN_BLOCK
