@@ -4,8 +4,9 @@ lambda_i is the smallest eigenvalue of M_i = sum_j r_ji (x) grad_i W_ij V_j (sam
 lambda <= 0.2 is free surface, lambda > 0.75 interior, in between the scan test decides.
 Scan test (Marrone 2010): i is free surface unless a neighbour j lies in the cone above it,
   |r_ji| >= sqrt(2) h and |r_j - T| < h,  or  |r_ji| < sqrt(2) h and |n.r_jT| + |tau.r_jT| < h,
-with T = r_i + h n_i; in 3D |tau.r_jT| is the length of r_jT's part normal to n. (NUMERICS.md writes r_ji in the second test; Marrone's paper uses r_jT, as
-here: with r_ji any close neighbour in any direction would veto the free surface.)
+with T = r_i + h n_i; in 3D |tau.r_jT| is the length of r_jT's part normal to n. (NUMERICS.md
+writes r_ji in the second test; Marrone's paper uses r_jT, as here: with r_ji any close neighbour
+in any direction would veto the free surface.)
 """
 
 import taichi as ti

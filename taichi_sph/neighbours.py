@@ -83,11 +83,12 @@ class CellGrid:
         return idx
 
     @ti.func
-    def row_span(self, c, ro, ri: ti.template()):
-        """Sorted-index range [lo, hi) of the row (2 reach + 1 cells along x) around cell c
-        offset by ri - reach along the vertical axis and, in 3D, by ro - reach along y."""
+    def row_cells(self, c, ro, ri: ti.template()):
+        """Flat indices [first, last] of the row (2 reach + 1 cells along x, contiguous) around
+        cell c offset by ri - reach along the vertical axis and, in 3D, by ro - reach along y;
+        first > last where the row lies outside the grid."""
         d = self.dims[None]
-        lo, hi = 0, 0
+        first, last = 0, -1
         inside = True
         cc = c
         cc[self.dim - 1] = c[self.dim - 1] + ti.static(ri - self.reach)
@@ -101,32 +102,29 @@ class CellGrid:
             c1 = cc
             c0[0] = ti.max(c[0] - ti.static(self.reach), 0)
             c1[0] = ti.min(c[0] + ti.static(self.reach), d[0] - 1)
-            lo = self.start[self.flat(c0)]
-            hi = self.start[self.flat(c1) + 1]
+            first, last = self.flat(c0), self.flat(c1)
+        return first, last
+
+    @ti.func
+    def row_span(self, c, ro, ri: ti.template()):
+        """Sorted-index range [lo, hi) of the particles in that row (`row_cells`)."""
+        first, last = self.row_cells(c, ro, ri)
+        lo, hi = 0, 0
+        if first <= last:
+            lo, hi = self.start[first], self.start[last + 1]
         return lo, hi
 
     @ti.func
     def fluid_nearby(self, c):
         """Whether any fluid particle lies in the (2 reach + 1)^d cells around cell c (every
         fluid neighbour within 2h does)."""
-        d = self.dims[None]
         found = False
         for ro in range(self.n_outer):
             for ri in ti.static(range(self.n_inner)):
-                cc = c
-                cc[self.dim - 1] = c[self.dim - 1] + ti.static(ri - self.reach)
-                if ti.static(self.dim == 3):
-                    cc[1] = c[1] + ro - self.reach
-                inside = True
-                for a in ti.static(range(1, self.dim)):
-                    if cc[a] < 0 or cc[a] >= d[a]:
-                        inside = False
-                if inside:
-                    x0 = ti.max(c[0] - self.reach, 0)
-                    for x in range(x0, ti.min(c[0] + self.reach, d[0] - 1) + 1):
-                        cc[0] = x
-                        if self.fluid_count[self.flat(cc)] > 0:
-                            found = True
+                first, last = self.row_cells(c, ro, ri)
+                for cell in range(first, last + 1):
+                    if self.fluid_count[cell] > 0:
+                        found = True
         return found
 
     # ------------------------------------------------------------------ kernels
