@@ -90,6 +90,14 @@ def nearest_crest(t, eta, t_ref):
     return [float(ac[m]), float(tc[m])] if abs(tc[m] - t_ref) < 0.5 * T_CHAR else None
 
 
+def largest_crest(t, eta):
+    tc, ac = crests(t, eta)
+    if len(tc) == 0:
+        return None
+    m = int(np.argmax(ac))
+    return [float(ac[m]), float(tc[m])]
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--case", default=str(ROOT / "configs" / "focused_h065.yaml"))
@@ -140,6 +148,7 @@ def main(argv=None) -> int:
                 series[(tag, name)] = (t, eta)
                 c = nearest_crest(t, eta, row["linear"][1])
                 row[tag] = c
+                row[f"{tag}, largest"] = largest_crest(t, eta)
                 if c:
                     print(f"{tag} {name}: {c[0]:.4f} m @ {c[1]:.3f} s"
                           f" ({c[1] - row['linear'][1]:+.3f} s against linear)")
@@ -150,6 +159,8 @@ def main(argv=None) -> int:
             if name in d:
                 series[(tag, name)] = (d["time"], d[name])
                 row[tag] = nearest_crest(d["time"], d[name], row["linear"][1])
+                if d["time"][-1] > row["linear"][1] + 0.5 * T_CHAR:  # the group has passed
+                    row[f"{tag}, largest"] = largest_crest(d["time"], d[name])
 
     (out / "focused_hos.json").write_text(json.dumps(result, indent=1))
     md = table(result)
@@ -184,7 +195,7 @@ def plot(result: dict, series: dict, path: Path, t_end: float) -> None:
     fig, axes = plt.subplots(len(names), 1, figsize=(11, 2.4 * len(names)), sharex=True)
     for ax, name in zip(np.atleast_1d(axes), names):
         for (tag, gname), (t, e) in series.items():
-            if gname == name:
+            if gname == name and "M=1," not in tag:  # order 1 is the linear curve
                 ax.plot(t, e, "k--" if tag == "linear" else "-", lw=1, label=tag)
         ax.set_ylabel(f"{name} (x = {result['gauges'][name]['x']} m)\neta [m]")
         ax.set_xlim(max(0.0, t_end - 8.0), t_end)
