@@ -52,9 +52,9 @@ def group():
     return depth, g, sig, (float(al[k]), float(tl[k]))
 
 
-def wg1_crest(group, order):
+def wg1_crest(group, order, nu=0.0, t0=8.0):
     depth, g, sig, (_, t_lin) = group
-    t, p = hos_gauges(sig, depth, g, {"WG1": 6.894}, 8.0, 14.8, order=order)
+    t, p = hos_gauges(sig, depth, g, {"WG1": 6.894}, t0, 14.8, order=order, nu=nu)
     return nearest_crest(t, p["WG1"], t_lin)
 
 
@@ -71,3 +71,16 @@ def test_fully_nonlinear_wg1_crest_of_the_full_group_leads_linear_theory(group):
     lead = group[3][1] - t
     assert 0.10 < lead < 0.16, lead
     assert a == pytest.approx(group[3][0], rel=0.10)
+
+
+def test_hos_damping_is_the_linear_viscous_decay(group):
+    """With nu (acting from the paddle on) order 1 gives wavemaker.linear_elevation(nu=...)."""
+    depth, g, sig, _ = group
+    nu = 0.0033  # SPH's alpha h c0 / 8 at H/dx = 25
+    t_rec = np.arange(0.0, 35.0, 0.01)
+    lin = wm.linear_elevation(t_rec, sig.state(t_rec)[0], 6.894, depth, g, nu=nu)
+    tl, al = crests(t_rec, lin)
+    k = int(np.argmax(al))
+    a, t = wg1_crest(group, 1, nu=nu, t0=0.0)
+    assert a == pytest.approx(al[k], rel=0.01)
+    assert t == pytest.approx(tl[k], abs=0.005)

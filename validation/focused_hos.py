@@ -70,13 +70,15 @@ def case_signal(case: Path, scale: float = 1.0):
 
 def hos_gauges(sig, depth: float, g: float, gauges: dict, t0: float, end_time: float,
                order: int = 4, length: float = 100.0, points: int = 2048, dt: float = 0.01,
-               k_cut: float = 20.0):
+               k_cut: float = 20.0, nu: float = 0.0):
     """HOS elevation at the gauges {name: x}: (times, {name: eta}), the record's linear field at
-    t0 on a periodic line from -0.7 length to 0.3 length (70 % of it behind the paddle)."""
+    t0 on a periodic line from -0.7 length to 0.3 length (70 % of it behind the paddle); the
+    damping nu acts in x > 0 only."""
     t_rec = np.arange(0.0, end_time + 20.0, 0.01)
     x_p = sig.state(t_rec)[0]
-    tank = HOS(length, points, depth, order=order, g=g, k_cut=k_cut)
+    tank = HOS(length, points, depth, order=order, g=g, k_cut=k_cut, nu=nu)
     x0 = -0.7 * length
+    tank.damped = (tank.x + x0 > 0).astype(float)  # a viscous flume starts at the paddle
     eta0, phi0 = linear_field(t_rec, x_p, depth, g, t0, tank.x + x0)
     t, p = tank.run(eta0, phi0, t0, end_time, dt, [x - x0 for x in gauges.values()])
     return t, dict(zip(gauges, p.values()))
@@ -111,6 +113,8 @@ def main(argv=None) -> int:
     ap.add_argument("--dt", type=float, default=0.01)
     ap.add_argument("--k-cut", type=float, default=20.0,
                     help="shortest wave kept [rad/m] (the record's 1 Hz is k = 4.1)")
+    ap.add_argument("--nu", type=float, default=0.0,
+                    help="viscous damping [m^2/s], e.g. an SPH run's alpha h c0 / 8")
     ap.add_argument("--runs", nargs="*", default=[], help="SPH run directories to compare")
     ap.add_argument("--out", default=str(ROOT / "runs" / "focused_hos"))
     args = ap.parse_args(argv)
@@ -123,7 +127,7 @@ def main(argv=None) -> int:
 
     t_rec = np.arange(0.0, args.end_time + 20.0, 0.01)
     x_p = sig.state(t_rec)[0]
-    result = {"case": case.name, "scale": args.scale, "depth": depth,
+    result = {"case": case.name, "scale": args.scale, "depth": depth, "nu": args.nu,
               "line": [args.length, args.points], "dt": args.dt, "k_cut": args.k_cut,
               "gauges": {}}
     series = {}
@@ -136,10 +140,10 @@ def main(argv=None) -> int:
 
     for t0 in [float(v) for v in args.t0.split(",")]:
         for order in [int(v) for v in args.orders.split(",")]:
-            tag = f"HOS M={order}, t0={t0:g} s"
+            tag = f"HOS M={order}, t0={t0:g} s" + (f", nu={args.nu:g}" if args.nu else "")
             try:
                 t, p = hos_gauges(sig, depth, g, gauges, t0, args.end_time, order, args.length,
-                                  args.points, args.dt, args.k_cut)
+                                  args.points, args.dt, args.k_cut, args.nu)
             except FloatingPointError as e:
                 print(f"{tag}: {e}")
                 continue

@@ -16,7 +16,7 @@ orders of the wave steepness up to `order` M, each order a Taylor series about z
 
 and a Fourier mode exp(i k x) of the potential at z = 0 has d_z^j = |k|^j (j even) or
 |k|^j tanh(|k| h) (j odd). Order 1 is linear theory; the products are de-aliased by keeping
-|k| < 2 k_Nyquist / (M + 2). Classical RK4 in time. Plain numpy, no Taichi: it is a check of the
+|k| < 2 k_Nyquist / (M + 2). Optional weak viscous damping (`nu`). Classical RK4 in time. Plain numpy, no Taichi: it is a check of the
 solver, not part of it.
 """
 import math
@@ -28,9 +28,10 @@ class HOS:
     """Periodic HOS wave tank of length `length` [m] with `n` points, depth `depth` [m]."""
 
     def __init__(self, length: float, n: int, depth: float, order: int = 4, g: float = 9.81,
-                 k_cut: float = math.inf):
+                 k_cut: float = math.inf, nu: float = 0.0):
         self.x = np.arange(n) * (length / n)
-        self.depth, self.order, self.g = depth, order, g
+        self.depth, self.order, self.g, self.nu = depth, order, g, nu
+        self.damped = np.ones(n)  # where the damping acts (1) or not (0)
         self.k = 2 * np.pi * np.fft.rfftfreq(n, length / n)
         # de-aliasing band, and no shorter waves than k_cut [rad/m]: the Taylor expansions
         # diverge for |k| eta >~ 1, so the short-wave tail must stay out (a physical cut)
@@ -66,14 +67,22 @@ class HOS:
                 w += powers[j] * self._ddz(modes[m - 1], j + 1)
         return self._filter(w)
 
+    def _damping(self, f):
+        """2 nu f_xx: the weak viscous damping of waves, a ~ exp(-2 nu k^2 t) (Lamb 1932, 348;
+        Dias, Dyachenko & Zakharov 2008), so nu can stand for SPH's artificial viscosity."""
+        if self.nu == 0.0:
+            return 0.0
+        return self.damped * np.fft.irfft(-2 * self.nu * self.k ** 2 * np.fft.rfft(f), len(self.x))
+
     def rhs(self, eta, phi_s):
         w = self.vertical_velocity(eta, phi_s)
         ex, px = self._ddx(eta), self._ddx(phi_s)
         if self.order == 1:
-            return w, -self.g * eta
+            return w + self._damping(eta), -self.g * eta + self._damping(phi_s)
         slope = 1.0 + ex * ex
-        return (self._filter(-ex * px + slope * w),
-                self._filter(-self.g * eta - 0.5 * px * px + 0.5 * slope * w * w))
+        return (self._filter(-ex * px + slope * w) + self._damping(eta),
+                self._filter(-self.g * eta - 0.5 * px * px + 0.5 * slope * w * w)
+                + self._damping(phi_s))
 
     def run(self, eta, phi_s, t0: float, t1: float, dt: float, probes, sample: float = 0.01):
         """Integrate from t0 to t1; return (times, {x: eta(x, t)}) at the probes every `sample` s,
