@@ -52,9 +52,10 @@ def group():
     return depth, g, sig, (float(al[k]), float(tl[k]))
 
 
-def wg1_crest(group, order, nu=0.0, t0=8.0):
+def wg1_crest(group, order, nu=0.0):
+    """HOS with the relaxation-zone wavemaker at the paddle (the script's default)."""
     depth, g, sig, (_, t_lin) = group
-    t, p = hos_gauges(sig, depth, g, {"WG1": 6.894}, t0, 14.8, order=order, nu=nu)
+    t, p = hos_gauges(sig, depth, g, {"WG1": 6.894}, 0.0, 14.8, order=order, nu=nu)
     return nearest_crest(t, p["WG1"], t_lin)
 
 
@@ -65,12 +66,16 @@ def test_hos_order_one_is_linear_theory_of_the_paddle_record(group):
 
 
 def test_fully_nonlinear_wg1_crest_of_the_full_group_leads_linear_theory(group):
-    """Inviscid nonlinear physics alone puts WG1's crest > 0.1 s before linear theory (SPH:
-    0.10 s), so issue 3's 0.05 s criterion cannot be met at this amplitude by a correct flume."""
+    """Nonlinear physics puts WG1's crest > 0.1 s before linear theory, inviscid (0.13 s) and
+    with SPH's artificial viscosity at H/dx = 25 (0.10 s; SPH there: 0.105-0.110 s), so issue 3's
+    0.05 s criterion cannot be met at this amplitude by a correct flume."""
     a, t = wg1_crest(group, 4)
     lead = group[3][1] - t
-    assert 0.10 < lead < 0.16, lead
+    assert 0.11 < lead < 0.16, lead
     assert a == pytest.approx(group[3][0], rel=0.10)
+    a, t = wg1_crest(group, 4, nu=0.0033)
+    assert 0.09 < group[3][1] - t < 0.13
+    assert a == pytest.approx(0.134, rel=0.12)  # SPH at H/dx = 25: 0.134 m
 
 
 def test_hos_damping_is_the_linear_viscous_decay(group):
@@ -81,6 +86,6 @@ def test_hos_damping_is_the_linear_viscous_decay(group):
     lin = wm.linear_elevation(t_rec, sig.state(t_rec)[0], 6.894, depth, g, nu=nu)
     tl, al = crests(t_rec, lin)
     k = int(np.argmax(al))
-    a, t = wg1_crest(group, 1, nu=nu, t0=0.0)
+    a, t = wg1_crest(group, 1, nu=nu)
     assert a == pytest.approx(al[k], rel=0.01)
     assert t == pytest.approx(tl[k], abs=0.005)

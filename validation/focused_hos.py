@@ -2,17 +2,19 @@
 and, optionally, SPH runs of the same record.
 
 Issue 3 asks for the SPH crest at WG1 within 0.05 s of linear theory; at full amplitude SPH
-comes 0.09-0.10 s early. This script asks what inviscid, fully nonlinear (non-breaking) wave
-physics gives for the same paddle record, independently of SPH: `validation.hos` propagates the
-linear wave field of the record, taken at a start time t0 over a long periodic line (the part
-not yet generated lies behind the paddle, x < 0, as the waves the record will send), to the
-gauges. Order 1 is linear theory (a check of the set-up: it must reproduce
-`wavemaker.linear_elevation`); orders 3-5 add the nonlinear interactions. The start time is a
-modelling choice (before t0 the waves evolve linearly, after it also behind the paddle), so it is
-varied. Writes focused_hos.md/.json and a plot.
+comes 0.10 s early. This script asks what fully nonlinear (non-breaking) potential flow gives
+for the same paddle record, independently of SPH: `validation.hos` on a long periodic line,
+the paddle at x = 0. Behind the paddle the record's linear wave field is imposed at every step
+and released over `--relax` metres (a relaxation-zone wavemaker), so the waves evolve
+nonlinearly from the paddle on, as in the flume; `--relax 0` instead starts the linear field
+everywhere at t0 and lets it all evolve (a start-time bracket). Order 1 is linear theory (a
+check of the set-up: it reproduces `wavemaker.linear_elevation`); orders 3-6 add the nonlinear
+interactions; `--nu` adds SPH's artificial viscosity (alpha h c0 / 8). Writes
+focused_hos.md/.json and a plot.
 
     python validation/focused_hos.py [--case configs/focused_h065.yaml] [--scale 1.0]
-        [--t0 0,4] [--orders 1,3,4] [--runs RUN_DIR ...] [--out DIR]
+        [--orders 1,4] [--nu NU] [--relax 2 | --relax 0 --t0 0,4,8] [--runs RUN_DIR ...]
+        [--out DIR]
 """
 import argparse
 import json
@@ -33,26 +35,30 @@ from validation.references import load_probe_csv  # noqa: E402
 F_MAX = 2.5  # Hz: the record's content above this is noise
 
 
-def linear_field(t_rec, x_p, depth: float, g: float, t0: float, x):
-    """Linear eta(x, t0) and surface potential phi_s(x, t0) of a paddle record (far field, as
-    wavemaker.linear_elevation): each Fourier component of the stroke is a progressive wave
-    eta = Re[A exp(i(w t - k x))], A = i (H/S)(kh) X, with phi_s = Re[(i g / w) A exp(...)]."""
-    dt = t_rec[1] - t_rec[0]
-    n = 3 * len(t_rec)  # zero padding: the record does not repeat inside the window
-    spec = np.fft.rfft(np.asarray(x_p, float) - x_p[0], n)
-    omega = 2 * np.pi * np.fft.rfftfreq(n, dt)
-    sel = (omega > 0) & (omega < 2 * np.pi * F_MAX)
-    omega, spec = omega[sel], spec[sel]
-    k = wm.wavenumber(omega, depth, g)
-    amp = 2.0 / n * 1j * wm.piston_transfer(k * depth) * spec
-    eta = np.zeros_like(x)
-    phi = np.zeros_like(x)
-    for lo in range(0, len(omega), 256):  # chunks keep the (x, omega) arrays small
-        s = slice(lo, lo + 256)
-        e = amp[s] * np.exp(1j * (omega[s] * t0 - np.outer(x, k[s])))
-        eta += np.real(e.sum(1))
-        phi += np.real((e * (1j * g / omega[s])).sum(1))
-    return eta, phi
+class LinearField:
+    """Linear far-field waves of a paddle record (as wavemaker.linear_elevation): each Fourier
+    component of the stroke is a progressive wave eta = Re[A exp(i(w t - k x))],
+    A = i (H/S)(kh) X, with surface potential phi_s = Re[(i g / w) A exp(...)]."""
+
+    def __init__(self, t_rec, x_p, depth: float, g: float):
+        dt = t_rec[1] - t_rec[0]
+        n = 3 * len(t_rec)  # zero padding: the record does not repeat inside the window
+        spec = np.fft.rfft(np.asarray(x_p, float) - x_p[0], n)
+        omega = 2 * np.pi * np.fft.rfftfreq(n, dt)
+        sel = (omega > 0) & (omega < 2 * np.pi * F_MAX)
+        self.omega, spec = omega[sel], spec[sel]
+        self.k = wm.wavenumber(self.omega, depth, g)
+        self.amp = 2.0 / n * 1j * wm.piston_transfer(self.k * depth) * spec
+        self.g = g
+
+    def basis(self, x):
+        """exp(-i k x) on the points x: reuse it for many times."""
+        return np.exp(-1j * np.outer(x, self.k))
+
+    def at(self, t: float, basis):
+        """(eta, phi_s) at time t on the points of `basis`."""
+        a = self.amp * np.exp(1j * self.omega * t)
+        return np.real(basis @ a), np.real(basis @ (a * (1j * self.g / self.omega)))
 
 
 def case_signal(case: Path, scale: float = 1.0):
@@ -70,17 +76,39 @@ def case_signal(case: Path, scale: float = 1.0):
 
 def hos_gauges(sig, depth: float, g: float, gauges: dict, t0: float, end_time: float,
                order: int = 4, length: float = 100.0, points: int = 2048, dt: float = 0.01,
-               k_cut: float = 20.0, nu: float = 0.0):
-    """HOS elevation at the gauges {name: x}: (times, {name: eta}), the record's linear field at
-    t0 on a periodic line from -0.7 length to 0.3 length (70 % of it behind the paddle); the
-    damping nu acts in x > 0 only."""
+               k_cut: float = 20.0, nu: float = 0.0, relax: float = 2.0):
+    """HOS elevation at the gauges {name: x}: (times, {name: eta}) on a periodic line from
+    -0.7 length to 0.3 length, the damping nu acting in x > 0 only.
+    relax = 0: the record's linear field at t0 everywhere, 70 % of the line behind the paddle
+    carrying the waves still to come, free to evolve nonlinearly from t0 on.
+    relax = L > 0 [m]: behind the paddle the field is held to the linear one at every step,
+    released smoothly over -L < x < 0, so nonlinear evolution starts at the paddle as in a flume
+    (and waves leaving the line's far end are absorbed there)."""
     t_rec = np.arange(0.0, end_time + 20.0, 0.01)
-    x_p = sig.state(t_rec)[0]
+    field = LinearField(t_rec, sig.state(t_rec)[0], depth, g)
     tank = HOS(length, points, depth, order=order, g=g, k_cut=k_cut, nu=nu)
     x0 = -0.7 * length
-    tank.damped = (tank.x + x0 > 0).astype(float)  # a viscous flume starts at the paddle
-    eta0, phi0 = linear_field(t_rec, x_p, depth, g, t0, tank.x + x0)
-    t, p = tank.run(eta0, phi0, t0, end_time, dt, [x - x0 for x in gauges.values()])
+    x = tank.x + x0
+    tank.damped = (x > 0).astype(float)  # a viscous flume starts at the paddle
+    eta0, phi0 = field.at(t0, field.basis(x))
+    after = None
+    if relax > 0:
+        zone = x < 0
+        s = np.clip(-x[zone] / relax, 0.0, 1.0)
+        weight = s * s * (3 - 2 * s)  # 1 far behind the paddle, 0 at it
+        basis = field.basis(x[zone])
+
+        def hold_behind_paddle(t, eta, phi):
+            e, p = field.at(t, basis)
+            eta, phi = eta.copy(), phi.copy()
+            eta[zone] += weight * (e - eta[zone])
+            phi[zone] += weight * (p - phi[zone])
+            return eta, phi
+
+        after = hold_behind_paddle
+
+    t, p = tank.run(eta0, phi0, t0, end_time, dt, [xg - x0 for xg in gauges.values()],
+                    after_step=after)
     return t, dict(zip(gauges, p.values()))
 
 
@@ -105,7 +133,7 @@ def main(argv=None) -> int:
     ap.add_argument("--case", default=str(ROOT / "configs" / "focused_h065.yaml"))
     ap.add_argument("--scale", type=float, default=1.0,
                     help="synthesise the case's focused group at this times its amplitude")
-    ap.add_argument("--t0", default="0,4,8", help="HOS start times [s]")
+    ap.add_argument("--t0", default="0", help="HOS start times [s]")
     ap.add_argument("--orders", default="1,4")
     ap.add_argument("--end-time", type=float, default=18.5)
     ap.add_argument("--length", type=float, default=100.0, help="periodic line [m]")
@@ -115,6 +143,9 @@ def main(argv=None) -> int:
                     help="shortest wave kept [rad/m] (the record's 1 Hz is k = 4.1)")
     ap.add_argument("--nu", type=float, default=0.0,
                     help="viscous damping [m^2/s], e.g. an SPH run's alpha h c0 / 8")
+    ap.add_argument("--relax", type=float, default=2.0,
+                    help="> 0: hold the linear field behind the paddle, released over this "
+                         "length [m] (a wavemaker); 0: free linear start at t0")
     ap.add_argument("--runs", nargs="*", default=[], help="SPH run directories to compare")
     ap.add_argument("--out", default=str(ROOT / "runs" / "focused_hos"))
     args = ap.parse_args(argv)
@@ -128,6 +159,7 @@ def main(argv=None) -> int:
     t_rec = np.arange(0.0, args.end_time + 20.0, 0.01)
     x_p = sig.state(t_rec)[0]
     result = {"case": case.name, "scale": args.scale, "depth": depth, "nu": args.nu,
+              "relax": args.relax,
               "line": [args.length, args.points], "dt": args.dt, "k_cut": args.k_cut,
               "gauges": {}}
     series = {}
@@ -140,10 +172,11 @@ def main(argv=None) -> int:
 
     for t0 in [float(v) for v in args.t0.split(",")]:
         for order in [int(v) for v in args.orders.split(",")]:
-            tag = f"HOS M={order}, t0={t0:g} s" + (f", nu={args.nu:g}" if args.nu else "")
+            tag = (f"HOS M={order}, t0={t0:g} s" + (f", nu={args.nu:g}" if args.nu else "")
+                   + (f", relax {args.relax:g} m" if args.relax else ""))
             try:
                 t, p = hos_gauges(sig, depth, g, gauges, t0, args.end_time, order, args.length,
-                                  args.points, args.dt, args.k_cut, args.nu)
+                                  args.points, args.dt, args.k_cut, args.nu, args.relax)
             except FloatingPointError as e:
                 print(f"{tag}: {e}")
                 continue

@@ -84,9 +84,11 @@ class HOS:
                 self._filter(-self.g * eta - 0.5 * px * px + 0.5 * slope * w * w)
                 + self._damping(phi_s))
 
-    def run(self, eta, phi_s, t0: float, t1: float, dt: float, probes, sample: float = 0.01):
+    def run(self, eta, phi_s, t0: float, t1: float, dt: float, probes, sample: float = 0.01,
+            after_step=None):
         """Integrate from t0 to t1; return (times, {x: eta(x, t)}) at the probes every `sample` s,
-        eta at a probe interpolated spectrally (exact for the band-limited field)."""
+        eta at a probe interpolated spectrally (exact for the band-limited field).
+        after_step(t, eta, phi_s) -> (eta, phi_s), if given, acts after every step (forcing)."""
         eta, phi_s = self._filter(np.asarray(eta, float)), self._filter(np.asarray(phi_s, float))
         steps = int(math.ceil((t1 - t0) / dt))
         dt = (t1 - t0) / steps
@@ -110,6 +112,8 @@ class HOS:
             k4 = self.rhs(eta + dt * k3[0], phi_s + dt * k3[1])
             eta = eta + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
             phi_s = phi_s + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+            if after_step is not None:
+                eta, phi_s = after_step(t0 + (s + 1) * dt, eta, phi_s)
             if not np.all(np.isfinite(eta)):
                 raise FloatingPointError(f"HOS blew up at t = {t0 + (s + 1) * dt:.3f} s")
             if (s + 1) % every == 0:
