@@ -107,23 +107,30 @@ def linear_elevation(t, x_p, x: float, depth: float, g: float = 9.81, pad: float
     a ~ exp(-2 nu k^2 x / c_g) (Lamb 1932, 348): the estimate of what SPH's artificial
     viscosity (nu = alpha h c0 / (2 (d + 2))) takes from the waves on their way to x."""
     t = np.asarray(t, float)
-    dt = t[1] - t[0]
-    n = int(len(t) * (1 + pad))
-    spec = np.fft.rfft(np.asarray(x_p, float) - x_p[0], n)
-    omega = 2 * np.pi * np.fft.rfftfreq(n, dt)
-    k = np.zeros_like(omega)
-    k[1:] = wavenumber(omega[1:], depth, g)
-    transfer = np.zeros_like(omega)
-    transfer[1:] = piston_transfer(k[1:] * depth)
+    n, omega, k, waves = stroke_waves(t, x_p, depth, g, pad)
     # components that would need longer than the padding to reach x (short, slow waves from the
     # record's ends) would wrap around in time: leave them out
     cg = np.full_like(omega, math.sqrt(g * depth))
     cg[1:] = group_velocity(omega[1:], depth, g)
-    spec[x / cg > pad * len(t) * dt] = 0.0
+    waves[x / cg > pad * len(t) * (t[1] - t[0])] = 0.0
     damping = np.ones_like(omega)
     damping[1:] = viscous_decay(omega[1:], depth, nu, x, g)
-    eta = np.fft.irfft(1j * transfer * damping * np.exp(-1j * k * x) * spec, n)
+    eta = np.fft.irfft(damping * np.exp(-1j * k * x) * waves, n)
     return eta[: len(t)]
+
+
+def stroke_waves(t, x_p, depth: float, g: float = 9.81, pad: float = 2.0):
+    """The progressive waves a sampled paddle record x_p(t) makes, by linear piston theory:
+    (n, omega, k, waves), waves = i (H/S)(k h) X on the rfft grid of the record zero-padded to
+    n = (1 + pad) samples, so eta(x, t) = irfft(waves exp(-i k x), n) (0 at omega = 0)."""
+    n = int(len(t) * (1 + pad))
+    spec = np.fft.rfft(np.asarray(x_p, float) - x_p[0], n)
+    omega = 2 * np.pi * np.fft.rfftfreq(n, t[1] - t[0])
+    k = np.zeros_like(omega)
+    k[1:] = wavenumber(omega[1:], depth, g)
+    transfer = np.zeros_like(omega)
+    transfer[1:] = piston_transfer(k[1:] * depth)
+    return n, omega, k, 1j * transfer * spec
 
 
 # ---------------------------------------------------------------------------- tapers

@@ -7,9 +7,8 @@ import numpy as np
 import pytest
 
 from taichi_sph import wavemaker as wm
-from validation.focused_hos import case_signal, hos_gauges, nearest_crest
+from validation.focused_hos import case_signal, hos_gauges, largest_crest, nearest_crest
 from validation.hos import HOS
-from benchmarks.focused_wave_study import crests
 
 from conftest import CONFIGS
 
@@ -42,14 +41,17 @@ def test_hos_reproduces_stokes_amplitude_dispersion(depth):
     assert stokes_frequency_shift(depth, 0.05) == pytest.approx(fenton, rel=0.06)
 
 
+def linear_wg1_crest(sig, depth, g, nu=0.0):
+    """(height, time) of the largest linear crest at WG1, viscous decay nu included."""
+    t_rec = np.arange(0.0, 35.0, 0.01)
+    return largest_crest(t_rec, wm.linear_elevation(t_rec, sig.state(t_rec)[0], 6.894, depth, g,
+                                                    nu=nu))
+
+
 @pytest.fixture(scope="module")
 def group():
     cfg, depth, g, sig = case_signal(CONFIGS / "focused_h065.yaml")
-    t_rec = np.arange(0.0, 35.0, 0.01)
-    lin = wm.linear_elevation(t_rec, sig.state(t_rec)[0], 6.894, depth, g)
-    tl, al = crests(t_rec, lin)
-    k = int(np.argmax(al))
-    return depth, g, sig, (float(al[k]), float(tl[k]))
+    return depth, g, sig, linear_wg1_crest(sig, depth, g)
 
 
 def wg1_crest(group, order, nu=0.0):
@@ -82,10 +84,7 @@ def test_hos_damping_is_the_linear_viscous_decay(group):
     """With nu (acting from the paddle on) order 1 gives wavemaker.linear_elevation(nu=...)."""
     depth, g, sig, _ = group
     nu = 0.0033  # SPH's alpha h c0 / 8 at H/dx = 25
-    t_rec = np.arange(0.0, 35.0, 0.01)
-    lin = wm.linear_elevation(t_rec, sig.state(t_rec)[0], 6.894, depth, g, nu=nu)
-    tl, al = crests(t_rec, lin)
-    k = int(np.argmax(al))
+    a_lin, t_lin = linear_wg1_crest(sig, depth, g, nu)
     a, t = wg1_crest(group, 1, nu=nu)
-    assert a == pytest.approx(al[k], rel=0.01)
-    assert t == pytest.approx(tl[k], abs=0.005)
+    assert a == pytest.approx(a_lin, rel=0.01)
+    assert t == pytest.approx(t_lin, abs=0.005)

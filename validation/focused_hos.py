@@ -41,14 +41,10 @@ class LinearField:
     A = i (H/S)(kh) X, with surface potential phi_s = Re[(i g / w) A exp(...)]."""
 
     def __init__(self, t_rec, x_p, depth: float, g: float):
-        dt = t_rec[1] - t_rec[0]
-        n = 3 * len(t_rec)  # zero padding: the record does not repeat inside the window
-        spec = np.fft.rfft(np.asarray(x_p, float) - x_p[0], n)
-        omega = 2 * np.pi * np.fft.rfftfreq(n, dt)
+        n, omega, k, waves = wm.stroke_waves(t_rec, x_p, depth, g)
         sel = (omega > 0) & (omega < 2 * np.pi * F_MAX)
-        self.omega, spec = omega[sel], spec[sel]
-        self.k = wm.wavenumber(self.omega, depth, g)
-        self.amp = 2.0 / n * 1j * wm.piston_transfer(self.k * depth) * spec
+        self.omega, self.k = omega[sel], k[sel]
+        self.amp = 2.0 / n * waves[sel]  # the rfft's one-sided normalisation
         self.g = g
 
     def basis(self, x):
@@ -214,9 +210,9 @@ def table(result: dict) -> str:
     for name, r in result["gauges"].items():
         al, tl = r["linear"]
         for tag in tags:
-            c = r.get(tag)
             if tag not in r:
                 continue
+            c = r[tag]
             cell = (f"{c[0]:.4f} @ {c[1]:.3f} | {100 * (c[0] / al - 1):+.1f} % |"
                     f" {c[1] - tl:+.3f}" if c else "- | - | -")
             rows.append(f"| {name} | {al:.4f} @ {tl:.3f} | {tag} | {cell} |")

@@ -16,8 +16,8 @@ orders of the wave steepness up to `order` M, each order a Taylor series about z
 
 and a Fourier mode exp(i k x) of the potential at z = 0 has d_z^j = |k|^j (j even) or
 |k|^j tanh(|k| h) (j odd). Order 1 is linear theory; the products are de-aliased by keeping
-|k| < 2 k_Nyquist / (M + 2). Optional weak viscous damping (`nu`). Classical RK4 in time. Plain numpy, no Taichi: it is a check of the
-solver, not part of it.
+|k| < 2 k_Nyquist / (M + 2). Optional weak viscous damping (`nu`). Classical RK4 in time.
+Plain numpy, no Taichi: it is a check of the solver, not part of it.
 """
 import math
 
