@@ -161,21 +161,33 @@ def test_paddle_is_reproduced_exactly_from_its_own_csv(tmp_path):
     wm.write_paddle_csv(path, sig, 24.0, 0.01, "header")
     back = wm.FileSignal(path)
     t = np.arange(2401) * 0.01
-    assert np.array_equal(back.state(t)[0], sig.state(t)[0])  # every sample, bit for bit
+    # every sample, to 1e-12 of the stroke: the record is written at repr precision and read
+    # back through a spline whose value at a knot is the sample up to its own round-off
+    x_back, x_sig = back.state(t)[0], sig.state(t)[0]
+    assert np.abs(x_back - x_sig).max() <= 1e-12 * np.abs(x_sig).max()
     tm = t[:-1] + 0.005  # between samples: the spline error of a <= 1 Hz signal at 100 Hz
     for a, b, tol in zip(back.state(tm), sig.state(tm), (1e-7, 1e-5, 1e-3)):
         assert np.abs(a - b).max() < tol
 
 
-def test_cli_regenerates_the_shipped_record_byte_for_byte(tmp_path):
+def _record_rows(path: Path) -> np.ndarray:
+    """A paddle CSV's (t, x) rows as numbers (comment and header lines left out)."""
+    rows = [ln.split(",") for ln in path.read_text().splitlines()
+            if ln and not ln.startswith("#") and ln != "t,x"]
+    return np.asarray(rows, float)
+
+
+def test_cli_regenerates_the_shipped_record(tmp_path):
     out = tmp_path / "regen.csv"
     r = subprocess.run([sys.executable, "-m", "taichi_sph.wavemaker", "configs/focused_h065.yaml",
                         "--source", "focused", "--dt", "0.01", "--end-time", "24", "--out",
                         str(out)], cwd=ROOT, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
-    shipped = (ROOT / "configs/focused_h065_paddle.csv").read_text().splitlines()
-    regen = out.read_text().splitlines()
-    assert [l for l in regen if not l.startswith("#")] == [l for l in shipped if not l.startswith("#")]
+    shipped, regen = _record_rows(ROOT / "configs/focused_h065_paddle.csv"), _record_rows(out)
+    # the same sample times, and each displacement within 1e-12 of the stroke: the digits below
+    # that are the FFT library's round-off, which changes between numpy versions
+    assert shipped.shape == regen.shape and np.array_equal(shipped[:, 0], regen[:, 0])
+    assert np.abs(regen[:, 1] - shipped[:, 1]).max() <= 1e-12 * np.abs(shipped[:, 1]).max()
 
 
 def test_cli_reports_a_bad_case_in_one_line(tmp_path):
