@@ -100,6 +100,7 @@ def square(tmp_path_factory):
     return out3, out2
 
 
+@pytest.mark.slow  # 80 s on 2 cores; the default suite checks 3D on the hydrostatic tank
 def test_channel_collapse_reproduces_the_two_dimensional_front(square):
     """Free-slip side walls: the 3D leading edge runs with the 2D one (measured: within 1.1 %
     over t sqrt(g/a) = 1-2.5) and, like it, ahead of Martin & Moyce."""
