@@ -1,7 +1,7 @@
-"""Platform-deck comparison (issue 5; paper 5-6, NUMERICS 10): runs deck cases and tabulates
+"""Platform-deck comparison (paper 5-6, numerics §10): runs deck cases and tabulates
 the headline figures next to the paper's.
 
-    python benchmarks/deck_comparison.py [--cases h065,h065:notic,h070,h070_hb07785,h070_hb07985]
+    python -m benchmarks.deck_comparison [--cases h065,h065:notic,h070,h070_hb07785,h070_hb07985]
         [--resolution 25] [--out runs/deck_comparison] [--skip-run] [--branch-at 15]
         [--precursor h065=RUN_DIR --start-at 16]
 
@@ -9,17 +9,20 @@ A case name with ':notic' runs with --set scheme.tic=false (the classic delta-SP
 --branch-at T it shares the TIC-on run up to T (a run checkpoints its end) and switches TIC off
 there. With --precursor CASE=RUN_DIR a case (and its variants) starts from the water of a
 flume-only run of the same depth and resolution at --start-at (simulate --start-from: the
-flume's 16 s are not run again). Pressures and forces pass through a transducer filter (moving average, --filter, default 20 ms). For
+flume's 16 s are not run again). Pressures and forces pass through a transducer filter (moving
+average, --filter, default 20 ms). For
 every run, around the slam (from when F_y rises through --impact-load, default 100 N/m: a 2 cm
 head over the 0.5 m deck; of several such rises, the one nearest --slam-near, default 18.7 s, when
 the focused crest passes the deck front by the records' tuning; and the second after it):
-WG3 crest; BP1 maximum (the impact pulse, first 0.3 s), minimum after it (suction), |min|/max and the time BP1 stays below -100 Pa; F_y
+WG3 crest; BP1 maximum (the impact pulse, first 0.3 s), minimum after it (suction), |min|/max
+and the time BP1 stays below -100 Pa; F_y
 maximum, the time it changes sign from lift to suction, its minimum; F_x maximum; green-water
 maximum V_G; the water particles in the 0.1 m under the deck 0.3-0.8 s after the impact (water
 that stays attached vs detaches) and the free-surface particles among them (voids). Writes
 deck_comparison.md/.json and plots (sensors, forces, green water, BP1 TIC on vs off) through
 the viewer.
 """
+
 import argparse
 import json
 import os
@@ -29,17 +32,19 @@ from pathlib import Path
 
 import numpy as np
 
+from validation.references import load_probe_csv, run_wall_s
+from viewer.plot import moving_average as transducer  # 20 ms: a sensor's response
+
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
 
-from validation.references import load_probe_csv, run_wall_s  # noqa: E402
-from viewer.plot import moving_average as transducer  # noqa: E402  (20 ms: a sensor's response)
-
-PAPER = {  # NUMERICS 10 (paper's experiments and multiphase simulations)
+PAPER = {  # numerics §10 (paper's experiments and multiphase simulations)
     "h065": {"WG3 crest [m]": 0.19, "BP1 min [Pa]": -1600.0, "|BP1 min|/max": "> 1/3"},
     # clearance 0.0485 m; the lift lasts ~0.22 s: sign change 18.92 s after the ~18.7 s plunge
-    "h070": {"Fy sign change [s]": 18.92, "Fy sign change - impact [s]": 0.22,
-             "V_G max [m3/m]": 0.022},
+    "h070": {
+        "Fy sign change [s]": 18.92,
+        "Fy sign change - impact [s]": 0.22,
+        "V_G max [m3/m]": 0.022,
+    },
     "h070_hb07785": {"Fx max [N/m]": 900.0, "V_G max [m3/m]": 0.017},
     "h070_hb07985": {"V_G max [m3/m]": 0.014},
 }
@@ -48,15 +53,18 @@ PAPER = {  # NUMERICS 10 (paper's experiments and multiphase simulations)
 QUIET_S = 0.5  # s below the impact load that separate two impacts
 
 
-def analyse(run: Path, window: float = 0.02, impact_load: float = 100.0,
-            slam_near: float | None = None) -> dict:
+def analyse(
+    run: Path, window: float = 0.02, impact_load: float = 100.0, slam_near: float | None = None
+) -> dict:
     g = load_probe_csv(run / "probes/gauges.csv")
     p = load_probe_csv(run / "probes/pressure.csv")
     f = load_probe_csv(run / "probes/forces.csv")
     v = load_probe_csv(run / "probes/green_water.csv")
     r = load_probe_csv(run / "probes/regions.csv")
-    out = {"WG3 crest [m]": float(g["WG3"].max()),
-           "WG3 crest time [s]": float(g["time"][np.argmax(g["WG3"])])}
+    out = {
+        "WG3 crest [m]": float(g["WG3"].max()),
+        "WG3 crest time [s]": float(g["time"][np.argmax(g["WG3"])]),
+    }
     tf = f["time"]
     fy = transducer(tf, f["platform_Fy"], window)
     fx = transducer(tf, f["platform_Fx"], window)
@@ -81,10 +89,11 @@ def analyse(run: Path, window: float = 0.02, impact_load: float = 100.0,
     # lift -> suction: the first time after the lift peak that F_y stays negative for 50 ms
     hold = max(1, int(round(0.05 / np.median(np.diff(tf)))))
     neg = (fy < 0).astype(int)
-    run_neg = np.convolve(neg, np.ones(hold, int), mode="full")[hold - 1:]  # window from i on
+    run_neg = np.convolve(neg, np.ones(hold, int), mode="full")[hold - 1 :]  # window from i on
     cand = np.nonzero(sel & (tf > tf[k]) & (run_neg >= hold))[0]
     out["Fy sign change [s]"] = float(tf[cand[0]]) if len(cand) else float("nan")
-    # our synthesised paddle record sets the absolute time; the lift's duration does not depend on it
+    # our synthesised paddle record sets the absolute time; the lift's duration does not
+    # depend on it
     out["Fy sign change - impact [s]"] = out["Fy sign change [s]"] - t_imp
     later = sel & (tf > tf[k])
     out["Fy min (suction) [N/m]"] = float(fy[later].min()) if later.any() else float("nan")
@@ -107,9 +116,11 @@ def analyse(run: Path, window: float = 0.02, impact_load: float = 100.0,
     tr = r["time"]
     stage = (tr >= t_imp + 0.3) & (tr <= t_imp + 0.8)
     out["water under deck, +0.3..0.8 s [particles]"] = (
-        float(r["under_deck_particles"][stage].mean()) if stage.any() else float("nan"))
+        float(r["under_deck_particles"][stage].mean()) if stage.any() else float("nan")
+    )
     out["free-surface particles under deck (max)"] = (
-        int(r["under_deck_surface"][stage].max()) if stage.any() else 0)
+        int(r["under_deck_surface"][stage].max()) if stage.any() else 0
+    )
     info = json.loads((run / "run.json").read_text())
     out["wall time [s]"] = run_wall_s(info.get("summary", {}))
     start = info.get("started_from")
@@ -124,18 +135,40 @@ def plots(runs: dict, out: Path, window: float) -> None:
     names = list(runs)
     dirs = [str(runs[n]) for n in names]
     for fam, cols in (("pressure", "FP1,FP2,BP1,BP2"), ("forces", None), ("green_water", None)):
-        args = dirs + ["--family", fam, "--labels", ",".join(names), "--out", str(out),
-                       "--xlim", "15.5,20"]
+        args = dirs + [
+            "--family",
+            fam,
+            "--labels",
+            ",".join(names),
+            "--out",
+            str(out),
+            "--xlim",
+            "15.5,20",
+        ]
         if cols:
             args += ["--columns", cols]
         plot(args + ["--filter", str(window)])
     pairs = [(n, n.split(":")[0]) for n in names if n.endswith(":notic")]
     for notic, tic in pairs:
         if tic in runs:
-            plot([str(runs[tic]), str(runs[notic]), "--family", "pressure", "--columns", "BP1",
-                  "--xlim", "15.5,20",
-                  "--labels", f"{tic} (TIC),{notic} (no TIC)", "--filter", str(window),
-                  "--out", str(out / f"tic_{tic}")])
+            plot(
+                [
+                    str(runs[tic]),
+                    str(runs[notic]),
+                    "--family",
+                    "pressure",
+                    "--columns",
+                    "BP1",
+                    "--xlim",
+                    "15.5,20",
+                    "--labels",
+                    f"{tic} (TIC),{notic} (no TIC)",
+                    "--filter",
+                    str(window),
+                    "--out",
+                    str(out / f"tic_{tic}"),
+                ]
+            )
 
 
 def run_side_by_side(cmds: list, jobs: int) -> None:
@@ -162,27 +195,63 @@ def main(argv=None) -> int:
     ap.add_argument("--end-time", help="override case.end_time")
     ap.add_argument("--out", default=str(ROOT / "runs" / "deck_comparison"))
     ap.add_argument("--skip-run", action="store_true")
-    ap.add_argument("--branch-at", type=float, metavar="T",
-                    help="run a case and its ':notic' variant together up to T [s] (before "
-                         "the first impact), then branch TIC off from there (simulate "
-                         "--branch-from): the same incoming wave, a quarter of the cost")
-    ap.add_argument("--filter", type=float, default=0.02,
-                    help="transducer moving-average window [s] for pressures and forces")
-    ap.add_argument("--impact-load", type=float, default=100.0,
-                    help="F_y [N/m] (filtered) that marks the slam; smaller touches are ignored")
-    ap.add_argument("--precursor", action="append", default=[], metavar="CASE=RUN_DIR",
-                    help="start CASE (and CASE:notic) from this flume-only run's water "
-                         "(repeatable; e.g. h065=runs/focused_h065_r50)")
-    ap.add_argument("--start-at", type=float, default=16.0, metavar="T",
-                    help="time [s] of the precursor state (before the group's first touch)")
-    ap.add_argument("--slam-near", type=float, default=18.7, metavar="T",
-                    help="of several rises of F_y through --impact-load, the slam is the one "
-                         "nearest T [s] (18.7 s: the focused crest at the deck front)")
-    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                    help="case override for every run (repeatable), e.g. another focused group:"
-                         " wavemaker.source=focused --set wavemaker.focused.crest=0.2")
-    ap.add_argument("--jobs", type=int, default=1,
-                    help="independent cases run side by side, the CPU threads shared among them")
+    ap.add_argument(
+        "--branch-at",
+        type=float,
+        metavar="T",
+        help="run a case and its ':notic' variant together up to T [s] (before "
+        "the first impact), then branch TIC off from there (simulate "
+        "--branch-from): the same incoming wave, a quarter of the cost",
+    )
+    ap.add_argument(
+        "--filter",
+        type=float,
+        default=0.02,
+        help="transducer moving-average window [s] for pressures and forces",
+    )
+    ap.add_argument(
+        "--impact-load",
+        type=float,
+        default=100.0,
+        help="F_y [N/m] (filtered) that marks the slam; smaller touches are ignored",
+    )
+    ap.add_argument(
+        "--precursor",
+        action="append",
+        default=[],
+        metavar="CASE=RUN_DIR",
+        help="start CASE (and CASE:notic) from this flume-only run's water "
+        "(repeatable; e.g. h065=runs/focused_h065_r50)",
+    )
+    ap.add_argument(
+        "--start-at",
+        type=float,
+        default=16.0,
+        metavar="T",
+        help="time [s] of the precursor state (before the group's first touch)",
+    )
+    ap.add_argument(
+        "--slam-near",
+        type=float,
+        default=18.7,
+        metavar="T",
+        help="of several rises of F_y through --impact-load, the slam is the one "
+        "nearest T [s] (18.7 s: the focused crest at the deck front)",
+    )
+    ap.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="case override for every run (repeatable), e.g. another focused group:"
+        " wavemaker.source=focused --set wavemaker.focused.crest=0.2",
+    )
+    ap.add_argument(
+        "--jobs",
+        type=int,
+        default=1,
+        help="independent cases run side by side, the CPU threads shared among them",
+    )
     args = ap.parse_args(argv)
     precursors = dict(p.split("=", 1) for p in args.precursor)
     out = Path(args.out)
@@ -195,9 +264,19 @@ def main(argv=None) -> int:
 
     def command(name: str, *extra: str) -> list:
         case, _, variant = name.partition(":")
-        cmd = [sys.executable, "-m", "taichi_sph.simulate", str(ROOT / "configs" / f"{case}.yaml"),
-               "--out", str(run_dir(name)), "--resolution", args.resolution, "--arch", args.arch,
-               "--quiet"]
+        cmd = [
+            sys.executable,
+            "-m",
+            "taichi_sph.simulate",
+            str(ROOT / "configs" / f"{case}.yaml"),
+            "--out",
+            str(run_dir(name)),
+            "--resolution",
+            args.resolution,
+            "--arch",
+            args.arch,
+            "--quiet",
+        ]
         for kv in args.set:
             cmd += ["--set", kv]
         if variant == "notic":
@@ -210,16 +289,21 @@ def main(argv=None) -> int:
 
     # ':notic' variants that branch from their TIC-on case (run together with it)
     branches = {f"{n}:notic" for n in names if args.branch_at is not None and f"{n}:notic" in names}
-    alone = [] if args.skip_run else [n for n in names if n not in branches
-                                       and f"{n}:notic" not in branches]
+    alone = (
+        []
+        if args.skip_run
+        else [n for n in names if n not in branches and f"{n}:notic" not in branches]
+    )
     run_side_by_side([command(n) for n in alone], args.jobs)
     runs, results = {}, {}
     for name in names:
         run = run_dir(name)
         if not args.skip_run and f"{name}:notic" in branches:  # the shared part, then both
-            for cmd in (command(name, "--end-time", str(args.branch_at)),
-                        command(f"{name}:notic", "--branch-from", str(run)),
-                        command(name, "--resume")):
+            for cmd in (
+                command(name, "--end-time", str(args.branch_at)),
+                command(f"{name}:notic", "--branch-from", str(run)),
+                command(name, "--resume"),
+            ):
                 subprocess.run(cmd, check=True, cwd=ROOT)
         if not (run / "probes/forces.csv").is_file():
             print(f"{name}: no run in {run}", file=sys.stderr)
@@ -238,8 +322,9 @@ def main(argv=None) -> int:
             txt = f"{val:.4g}" if isinstance(val, float) else str(val)
             cells.append(txt + (f" (paper {ref})" if ref is not None else ""))
         rows.append(f"| {k} | " + " | ".join(cells) + " |")
-    md = (f"# Deck comparison at H/dx = {args.resolution} (single phase)\n\n" + "\n".join(rows)
-          + "\n")
+    md = (
+        f"# Deck comparison at H/dx = {args.resolution} (single phase)\n\n" + "\n".join(rows) + "\n"
+    )
     (out / "deck_comparison.md").write_text(md)
     (out / "deck_comparison.json").write_text(json.dumps(results, indent=1))
     print(md)

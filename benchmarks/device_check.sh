@@ -36,11 +36,12 @@ if ! python -c "import taichi, numpy, scipy, meshio, yaml, pytest" 2> /dev/null;
         stage install 240 pip install -e ".[dev]" > "$OUT/install.log" 2>&1
     fi
 fi
-stage pytest 360 python -m pytest --arch "$ARCH" -q -p no:cacheprovider --junitxml "$OUT/junit.xml" \
-    > "$OUT/pytest.log" 2>&1
-stage benchmark 120 python benchmarks/particles_per_second.py --arch "$ARCH" \
+# one process (the default two xdist workers share a CPU machine's cores; pytest-xdist may be missing)
+stage pytest 360 python -m pytest --arch "$ARCH" -o addopts="" -m "not slow" -q -p no:cacheprovider \
+    --junitxml "$OUT/junit.xml" > "$OUT/pytest.log" 2>&1
+stage benchmark 120 python -m benchmarks.particles_per_second --arch "$ARCH" \
     --sizes 10000,40000,160000,640000 --json "$OUT/pps_$ARCH.json" > "$OUT/pps_$ARCH.log" 2>&1
-stage dambreak 150 python validation/dambreak_report.py --arch "$ARCH" --resolution 80 \
+stage dambreak 150 python -m validation.dambreak_report --arch "$ARCH" --resolution 80 \
     --out "$OUT/dambreak" > "$OUT/dambreak.log" 2>&1
 # snapshots and checkpoints are not figures: keep what comes back small
 rm -rf "$OUT"/dambreak/*/snapshots "$OUT"/dambreak/*/checkpoints

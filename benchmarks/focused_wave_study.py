@@ -1,4 +1,4 @@
-"""Freak-wave (focused group) study of the numerical flume (issue 3; paper 4.2, Fig. 6).
+"""Freak-wave (focused group) study of the numerical flume (paper 4.2, Fig. 6).
 
 Runs configs/focused_hXXX.yaml (no platform) at the given H/dx and compares the gauges with
 linear theory of the same paddle record (taichi_sph.wavemaker.linear_elevation):
@@ -14,10 +14,11 @@ A case written `focused_h065:a0.5` runs the same group synthesised at half its a
 difference at full amplitude is nonlinear physics rather than the scheme.
 Writes focused_wave_study.md/.json and one plot per case (gauges against both predictions).
 
-    python benchmarks/focused_wave_study.py [--cases focused_h065,focused_h065:a0.5]
+    python -m benchmarks.focused_wave_study [--cases focused_h065,focused_h065:a0.5]
         [--resolutions 25,50]
         [--end-time 18.5] [--out runs/focused_wave_study] [--skip-run]
 """
+
 import argparse
 import json
 import subprocess
@@ -26,26 +27,14 @@ from pathlib import Path
 
 import numpy as np
 
+from taichi_sph.flume import paddle as wm
+from taichi_sph.flume.crests import crests
+from taichi_sph.setup.config import load_case
+from validation.references import T_CHAR, load_probe_csv, run_viscosity, run_wall_s
+
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
 
-from taichi_sph import wavemaker as wm  # noqa: E402
-from taichi_sph.config import load_case  # noqa: E402
-from validation.references import load_probe_csv, run_viscosity, run_wall_s  # noqa: E402
-
-T_CHAR = 1.563  # s, the paper's characteristic period (4.2): crests are ~T apart
-CREST_TOL, TIME_TOL = 0.10, 0.05  # issue 3 acceptance at WG1: 10 % crest, 0.05 s timing
-
-
-def crests(t, eta, floor: float = 0.02):
-    """(times, heights) of the local maxima of eta above `floor`, parabola-refined."""
-    e = np.nan_to_num(np.asarray(eta, float), nan=-1.0)
-    k = np.nonzero((e[1:-1] > e[:-2]) & (e[1:-1] >= e[2:]) & (e[1:-1] > floor))[0] + 1
-    a, b, c = e[k - 1], e[k], e[k + 1]
-    den = a - 2 * b + c
-    off = np.where(den != 0, 0.5 * (a - c) / np.where(den != 0, den, 1.0), 0.0)
-    dt = t[1] - t[0]
-    return t[k] + off * dt, b - 0.25 * (a - c) * off
+CREST_TOL, TIME_TOL = 0.10, 0.05  # acceptance at WG1: 10 % crest, 0.05 s timing
 
 
 def run_signal(run: Path):
@@ -77,14 +66,20 @@ def analyse(run: Path) -> dict:
             continue
         k = int(np.argmax(al))
         if tl[k] > t[-1] - 0.25 * T_CHAR:  # the run stopped before the group passed here
-            out["gauges"][name] = {"x": x, "linear": [float(al[k]), float(tl[k])],
-                                   "beyond_run": True}
+            out["gauges"][name] = {
+                "x": x,
+                "linear": [float(al[k]), float(tl[k])],
+                "beyond_run": True,
+            }
             continue
         tv, av = crests(t_lin, visc)
         kv = int(np.argmin(np.abs(tv - tl[k])))
         ts, as_ = crests(t, gauges[name])
-        row = {"x": x, "linear": [float(al[k]), float(tl[k])],
-               "linear_viscous": [float(av[kv]), float(tv[kv])]}
+        row = {
+            "x": x,
+            "linear": [float(al[k]), float(tl[k])],
+            "linear_viscous": [float(av[kv]), float(tv[kv])],
+        }
         if len(ts):
             m = int(np.argmin(np.abs(ts - tl[k])))
             if abs(ts[m] - tl[k]) < 0.5 * T_CHAR:
@@ -96,13 +91,15 @@ def analyse(run: Path) -> dict:
         out["gauges"][name] = row
     w1 = out["gauges"].get("WG1", {})
     if "crest_error" in w1:
-        out["wg1_pass"] = bool(abs(w1["crest_error"]) <= CREST_TOL
-                               and abs(w1["timing_error_s"]) <= TIME_TOL)
+        out["wg1_pass"] = bool(
+            abs(w1["crest_error"]) <= CREST_TOL and abs(w1["timing_error_s"]) <= TIME_TOL
+        )
     return out
 
 
 def plot(name: str, runs: dict, results: dict, path: Path) -> None:
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -115,12 +112,22 @@ def plot(name: str, runs: dict, results: dict, path: Path) -> None:
     for ax, q in zip(np.atleast_1d(axes), cfg["probes"]["gauges"]):
         if not any(q["name"] in results[r]["gauges"] for r in runs):
             continue
-        ax.plot(t_lin, wm.linear_elevation(t_lin, x_lin, q["x"], depth, g), "k--", lw=1,
-                label="linear theory")
+        ax.plot(
+            t_lin,
+            wm.linear_elevation(t_lin, x_lin, q["x"], depth, g),
+            "k--",
+            lw=1,
+            label="linear theory",
+        )
         for res, run in runs.items():
             nu = results[res]["nu_equivalent"]
-            ax.plot(t_lin, wm.linear_elevation(t_lin, x_lin, q["x"], depth, g, nu=nu), ":",
-                    lw=1, label=f"linear, viscous decay of H/dx = {res}")
+            ax.plot(
+                t_lin,
+                wm.linear_elevation(t_lin, x_lin, q["x"], depth, g, nu=nu),
+                ":",
+                lw=1,
+                label=f"linear, viscous decay of H/dx = {res}",
+            )
             d = load_probe_csv(run / "probes/gauges.csv")
             if q["name"] in d:
                 ax.plot(d["time"], d[q["name"]], lw=1.1, label=f"SPH H/dx = {res}")
@@ -135,30 +142,45 @@ def plot(name: str, runs: dict, results: dict, path: Path) -> None:
 
 
 def table(all_results: dict) -> str:
-    rows = ["| case | H/dx | gauge | linear crest [m] @ t [s] | linear + viscous decay |"
-            " SPH crest nearest [m] @ t [s] | crest error | timing error [s] |"
-            " SPH largest crest [m] @ t [s] |", "|" + "---|" * 9]
+    rows = [
+        "| case | H/dx | gauge | linear crest [m] @ t [s] | linear + viscous decay |"
+        " SPH crest nearest [m] @ t [s] | crest error | timing error [s] |"
+        " SPH largest crest [m] @ t [s] |",
+        "|" + "---|" * 9,
+    ]
     for case, results in all_results.items():
         for res, r in results.items():
             for name, q in r["gauges"].items():
                 cell = lambda v: f"{v[0]:.4f} @ {v[1]:.2f}" if v else "-"  # noqa: E731
                 if q.get("beyond_run"):
-                    rows.append(f"| {case} | {res} | {name} | {cell(q['linear'])} |"
-                                f" after the run's end ({r['end_time']:.2f} s) | | | | |")
+                    rows.append(
+                        f"| {case} | {res} | {name} | {cell(q['linear'])} |"
+                        f" after the run's end ({r['end_time']:.2f} s) | | | | |"
+                    )
                     continue
-                err = (f"{100 * q['crest_error']:+.1f} % | {q['timing_error_s']:+.3f}"
-                       if "crest_error" in q else "- | -")
-                rows.append(f"| {case} | {res} | {name} | {cell(q['linear'])} |"
-                            f" {cell(q['linear_viscous'])} | {cell(q.get('sph_at_linear_crest'))} |"
-                            f" {err} | {cell(q.get('sph_largest'))} |")
-    rows += ["", f"WG1 acceptance (issue 3, H/dx = 50): crest within {100 * CREST_TOL:.0f} % and "
-             f"timing within {TIME_TOL} s of the largest linear crest."]
+                err = (
+                    f"{100 * q['crest_error']:+.1f} % | {q['timing_error_s']:+.3f}"
+                    if "crest_error" in q
+                    else "- | -"
+                )
+                rows.append(
+                    f"| {case} | {res} | {name} | {cell(q['linear'])} |"
+                    f" {cell(q['linear_viscous'])} | {cell(q.get('sph_at_linear_crest'))} |"
+                    f" {err} | {cell(q.get('sph_largest'))} |"
+                )
+    rows += [
+        "",
+        f"WG1 acceptance (H/dx = 50): crest within {100 * CREST_TOL:.0f} % and "
+        f"timing within {TIME_TOL} s of the largest linear crest.",
+    ]
     for case, results in all_results.items():
         for res, r in results.items():
             if "wg1_pass" in r:
-                rows.append(f"- {case}, H/dx = {res}: {'passes' if r['wg1_pass'] else 'fails'}"
-                            f" (wall {r.get('wall_s') or float('nan'):.0f} s,"
-                            f" {r.get('particles')} particles)")
+                rows.append(
+                    f"- {case}, H/dx = {res}: {'passes' if r['wg1_pass'] else 'fails'}"
+                    f" (wall {r.get('wall_s') or float('nan'):.0f} s,"
+                    f" {r.get('particles')} particles)"
+                )
     return "\n".join(rows)
 
 
@@ -180,14 +202,36 @@ def main(argv=None) -> int:
         extra = []
         if scale:  # the same group synthesised at `scale` times its amplitude
             crest = load_case(case)["wavemaker"]["focused"]["crest"] * float(scale)
-            extra = ["--set", "wavemaker.source=focused", "--set", f"wavemaker.focused.crest={crest}"]
+            extra = [
+                "--set",
+                "wavemaker.source=focused",
+                "--set",
+                f"wavemaker.focused.crest={crest}",
+            ]
         runs, results = {}, {}
         for res in [r.strip() for r in args.resolutions.split(",") if r.strip()]:
             run = out / f"{name.replace(':', '_')}_h{res}"
             if not args.skip_run:
-                subprocess.run([sys.executable, "-m", "taichi_sph.simulate", str(case), "--out",
-                                str(run), "--resolution", res, "--end-time", args.end_time,
-                                "--arch", args.arch, "--quiet", *extra], check=True, cwd=ROOT)
+                subprocess.run(
+                    [
+                        sys.executable,
+                        "-m",
+                        "taichi_sph.simulate",
+                        str(case),
+                        "--out",
+                        str(run),
+                        "--resolution",
+                        res,
+                        "--end-time",
+                        args.end_time,
+                        "--arch",
+                        args.arch,
+                        "--quiet",
+                        *extra,
+                    ],
+                    check=True,
+                    cwd=ROOT,
+                )
             if not (run / "probes/gauges.csv").is_file():
                 print(f"{name} H/dx = {res}: no run in {run}", file=sys.stderr)
                 continue

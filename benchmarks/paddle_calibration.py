@@ -4,9 +4,9 @@ The synthesised records are designed by linear theory; at a coarse H/dx the sche
 damps the group's short components and amplitude dispersion focuses it early, so the WG3 crest
 falls short of the design (0.12 m at 16.2 s at H/dx = 25 against 0.19 m at 17.85 s). This
 script does what a laboratory does with its paddle: run the flume-only case, measure the gauge,
-correct the record (taichi_sph.paddle_correction: T(f)/M(f) in the group's band), run again.
+correct the record (taichi_sph.tools.paddle_correction: T(f)/M(f) in the group's band), run again.
 
-    python benchmarks/paddle_calibration.py --case focused_h070 --resolution 25 --iterations 2 \
+    python -m benchmarks.paddle_calibration --case focused_h070 --resolution 25 --iterations 2 \
         [--start-run RUN_DIR] [--out DIR]
 
 Iteration 0 is the case's own record (or --start-run, a finished run of it). Iteration i runs
@@ -16,6 +16,7 @@ can be copied next to the case and named as its wavemaker.file.
 Measured at H/dx = 25 for focused_h070: it does not converge there
 (validation/results/paddle_calibration_h070_h25.md).
 """
+
 import argparse
 import json
 import subprocess
@@ -24,17 +25,17 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from taichi_sph.flume import paddle as wm
+from taichi_sph.setup.config import load_case
+from taichi_sph.tools import paddle_correction as pc
+from validation.references import load_probe_csv, run_wall_s
 
-from taichi_sph import paddle_correction as pc  # noqa: E402
-from taichi_sph import wavemaker as wm  # noqa: E402
-from taichi_sph.config import load_case  # noqa: E402
-from validation.references import load_probe_csv, run_wall_s  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def plot(iterations: list, target, path: Path, gauge: str) -> None:
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -71,48 +72,81 @@ def main(argv=None) -> int:
     out.mkdir(parents=True, exist_ok=True)
 
     def simulate(run: Path, *extra: str) -> None:
-        subprocess.run([sys.executable, "-m", "taichi_sph.simulate", str(case), "--out", str(run),
-                        "--resolution", args.resolution, "--end-time", str(args.end_time),
-                        "--arch", args.arch, "--quiet", *extra], check=True, cwd=ROOT)
+        subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "taichi_sph.simulate",
+                str(case),
+                "--out",
+                str(run),
+                "--resolution",
+                args.resolution,
+                "--end-time",
+                str(args.end_time),
+                "--arch",
+                args.arch,
+                "--quiet",
+                *extra,
+            ],
+            check=True,
+            cwd=ROOT,
+        )
 
     run = Path(args.start_run) if args.start_run else out / "it0"
     if not args.start_run:
         simulate(run)
     iterations = []
     for i in range(args.iterations + 1):
-        t, x_new, rep = pc.correct_from_run(cfg, run, args.gauge, tuple(args.window),
-                                            max_gain=args.max_gain)
+        t, x_new, rep = pc.correct_from_run(
+            cfg, run, args.gauge, tuple(args.window), max_gain=args.max_gain
+        )
         info = json.loads((run / "run.json").read_text())
-        rep.update(iteration=i, wall_s=run_wall_s(info.get("summary", {})),
-                   end_time=float(load_probe_csv(run / "probes/gauges.csv")["time"][-1]))
+        rep.update(
+            iteration=i,
+            wall_s=run_wall_s(info.get("summary", {})),
+            end_time=float(load_probe_csv(run / "probes/gauges.csv")["time"][-1]),
+        )
         iterations.append(rep)
         (cm, tm), (ct, tt) = rep["measured_crest"], rep["target_linear_crest"]
-        print(f"iteration {i}: {args.gauge} crest {cm:.4f} m @ {tm:.2f} s (design {ct:.4f} m"
-              f" linear, {rep['target_second_order_crest']:.4f} m second order, @ {tt:.2f} s)",
-              flush=True)
+        print(
+            f"iteration {i}: {args.gauge} crest {cm:.4f} m @ {tm:.2f} s (design {ct:.4f} m"
+            f" linear, {rep['target_second_order_crest']:.4f} m second order, @ {tt:.2f} s)",
+            flush=True,
+        )
         if i == args.iterations:
             break
         pc.write(out / f"record_it{i + 1}.csv", t, x_new, rep, cfg["case"]["name"])
         run = out / f"it{i + 1}"
-        simulate(run, "--set", "wavemaker.source=file",
-                 "--set", f"wavemaker.file={(out / f'record_it{i + 1}.csv').resolve()}")
+        simulate(
+            run,
+            "--set",
+            "wavemaker.source=file",
+            "--set",
+            f"wavemaker.file={(out / f'record_it{i + 1}.csv').resolve()}",
+        )
     depth, g = cfg["case"]["reference_depth"], float(np.linalg.norm(cfg["physics"]["gravity"]))
     design = wm.from_config(cfg["wavemaker"], depth, g, source="focused")
     tt = np.arange(0.0, args.end_time, 0.01)
     x_g = {g["name"]: g["x"] for g in cfg["probes"]["gauges"]}[args.gauge]
     target = (tt, wm.linear_elevation(tt, design.state(tt)[0], x_g, depth, g))
     plot(iterations, target, out / f"calibration_{args.gauge}.png", args.gauge)
-    rows = [f"# Paddle calibration of {args.case} at H/dx = {args.resolution}, gauge"
-            f" {args.gauge}", "", "| iteration | record | crest [m] @ t [s] | design crest"
-            " (linear / 2nd order) [m] @ t [s] | raw gain T/M of the next correction |"
-            " max stroke [m] | wall [s] |",
-            "|---|---|---|---|---|---|---|"]
+    rows = [
+        f"# Paddle calibration of {args.case} at H/dx = {args.resolution}, gauge {args.gauge}",
+        "",
+        "| iteration | record | crest [m] @ t [s] | design crest"
+        " (linear / 2nd order) [m] @ t [s] | raw gain T/M of the next correction |"
+        " max stroke [m] | wall [s] |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for it in iterations:
         (cm, tm), (ct, tt_) = it["measured_crest"], it["target_linear_crest"]
-        rows.append(f"| {it['iteration']} | {Path(it['record']).name} | {cm:.4f} @ {tm:.2f} |"
-                    f" {ct:.4f} / {it['target_second_order_crest']:.4f} @ {tt_:.2f} |"
-                    f" {it['gain'][0]:.2f}-{it['gain'][1]:.2f} | {it['stroke'][0]:.4f} |"
-                    f" {it['wall_s'] or 0:.0f} |")
+        rows.append(
+            f"| {it['iteration']} | {Path(it['record']).name} | {cm:.4f} @ {tm:.2f} |"
+            f" {ct:.4f} / {it['target_second_order_crest']:.4f} @ {tt_:.2f} |"
+            f" {it['gain'][0]:.2f}-{it['gain'][1]:.2f} | {it['stroke'][0]:.4f} |"
+            f" {it['wall_s'] or 0:.0f} |"
+        )
     md = "\n".join(rows) + "\n"
     (out / "calibration.md").write_text(md)
     (out / "calibration.json").write_text(json.dumps(iterations, indent=1))

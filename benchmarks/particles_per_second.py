@@ -1,11 +1,12 @@
 """Particle-steps per second of the full delta+ RK4 step (neighbour search, ghosts, RHS, shifting).
 
-python benchmarks/particles_per_second.py [--arch cpu] [--sizes 10000,40000,160000] [--steps N]
+python -m benchmarks.particles_per_second [--arch cpu] [--sizes 10000,40000,160000] [--steps N]
                                           [--case CASE.yaml] [--json PATH] [--profile]
 Runs the Buchner dam break (or --case, e.g. configs/hydrostatic_3d.yaml for a 3D figure) scaled to
 about each particle count (fluid and ghosts), warms up (compiles), then times `steps` full steps.
 Prints a table; writes a JSON list of records.
 """
+
 import argparse
 import json
 import sys
@@ -28,8 +29,8 @@ def print_profile(wall: float) -> None:
 def resolution_for(case_path, target: int) -> float:
     """H/dx at which the case holds about `target` particles (fluid and ghosts): the count
     scales as (H/dx)^dim; two set-ups (plain numpy, no compile) fix the ratio."""
-    from taichi_sph import case as case_mod
-    from taichi_sph.config import load_case
+    from taichi_sph.setup import case as case_mod
+    from taichi_sph.setup.config import load_case
 
     cfg = load_case(case_path)
     res, dim = cfg["resolution"]["h_over_dx"], cfg["case"]["dim"]
@@ -46,20 +47,26 @@ def main(argv=None):
     ap.add_argument("--sizes", default="10000,40000,160000")
     ap.add_argument("--steps", type=int, default=50)
     ap.add_argument("--warmup", type=int, default=5)
-    ap.add_argument("--case", default=str(ROOT / "configs/dambreak_buchner.yaml"),
-                    help="case to time (default: the Buchner dam break)")
+    ap.add_argument(
+        "--case",
+        default=str(ROOT / "configs/dambreak_buchner.yaml"),
+        help="case to time (default: the Buchner dam break)",
+    )
     ap.add_argument("--json", default=None)
-    ap.add_argument("--profile", action="store_true",
-                    help="time every kernel of the timed steps and print where the time goes")
+    ap.add_argument(
+        "--profile",
+        action="store_true",
+        help="time every kernel of the timed steps and print where the time goes",
+    )
     a = ap.parse_args(argv)
 
-    from taichi_sph import case as case_mod
-    from taichi_sph import runtime
-    from taichi_sph.config import load_case
+    from taichi_sph.runner import runtime
+    from taichi_sph.setup import case as case_mod
+    from taichi_sph.setup.config import load_case
 
     t0 = time.perf_counter()
     info = runtime.init(a.arch, a.precision, profile=a.profile)
-    from taichi_sph.solver import Solver
+    from taichi_sph.runner.solver import Solver
 
     records = []
     for target in [int(s) for s in a.sizes.split(",")]:
@@ -80,14 +87,24 @@ def main(argv=None):
         solver.ps.n.to_numpy()
         wall = time.perf_counter() - w0
         n = solver.case.counts["total"]
-        rec = {"case": cfg["case"]["name"], "dim": cfg["case"]["dim"],
-               "particles": n, "fluid": solver.case.counts["fluid"], "steps": a.steps,
-               "wall_s": wall, "particle_steps_per_s": n * a.steps / wall,
-               "compile_s": compile_s, "arch": info["arch"], "precision": info["precision"]}
+        rec = {
+            "case": cfg["case"]["name"],
+            "dim": cfg["case"]["dim"],
+            "particles": n,
+            "fluid": solver.case.counts["fluid"],
+            "steps": a.steps,
+            "wall_s": wall,
+            "particle_steps_per_s": n * a.steps / wall,
+            "compile_s": compile_s,
+            "arch": info["arch"],
+            "precision": info["precision"],
+        }
         records.append(rec)
-        print(f"{n:9d} particles  {a.steps} steps  {wall:8.2f} s  "
-              f"{rec['particle_steps_per_s']:10.3g} particle-steps/s  (warm-up {compile_s:.1f} s)",
-              flush=True)
+        print(
+            f"{n:9d} particles  {a.steps} steps  {wall:8.2f} s  "
+            f"{rec['particle_steps_per_s']:10.3g} particle-steps/s  (warm-up {compile_s:.1f} s)",
+            flush=True,
+        )
         if a.profile:
             print_profile(wall)
     print(f"total {time.perf_counter() - t0:.1f} s on {info['arch']} ({info['precision']})")

@@ -1,4 +1,4 @@
-"""Regular-wave resolution study (issue 3; paper 4.1, Figs. 2-4).
+"""Regular-wave resolution study (paper 4.1, Figs. 2-4).
 
 Runs configs/regular_h050.yaml (H = 0.5 m, T = 1.5 s, wave height 0.1 m asked for at WG1) at
 the given H/dx and compares the gauges and velocity probes with linear piston theory for the
@@ -17,7 +17,7 @@ case's stroke:
   last two periods of the run, when the reflection from the whole absorber has come back.
 Writes regular_wave_study.png (elevations and velocities against linear theory), .json and .md.
 
-    python benchmarks/regular_wave_study.py [--resolutions 25,50] [--out DIR] [--skip-run]
+    python -m benchmarks.regular_wave_study [--resolutions 25,50] [--out DIR] [--skip-run]
         [--alpha A] [--absorber-nu NU] [--end-time T]
 
 --alpha A runs with scheme.alpha = A (the absorber keeps its own): alpha = 0 takes the artificial
@@ -30,10 +30,11 @@ e.g. plain piston theory (the height asked for at the paddle; the table's decay 
 has no stroke gain in it) in the 17.7 m flume of the first studies, where the
 absorber's reflection is back at WG1 from 12.3 s:
 
-    python benchmarks/regular_wave_study.py --resolutions 50 --tag _plain17.7 \
+    python -m benchmarks.regular_wave_study --resolutions 50 --tag _plain17.7 \
         --set wavemaker.regular.target_x=null --set "fluid.0.box=[0.0, 0.0, 17.7, 0.5]" \
         --set "walls.0.box=[-0.3, 0.0, 17.7, 0.9]" --set "absorbers.0.box=[12.05, -0.2, 17.7, 1.2]"
 """
+
 import argparse
 import json
 import math
@@ -43,12 +44,11 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from taichi_sph.flume import paddle as wm
+from taichi_sph.setup.config import load_case
+from validation.references import load_probe_csv, run_viscosity, run_wall_s
 
-from taichi_sph import wavemaker as wm  # noqa: E402
-from taichi_sph.config import load_case  # noqa: E402
-from validation.references import load_probe_csv, run_viscosity, run_wall_s  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]
 
 CASE = ROOT / "configs" / "regular_h050.yaml"
 PERIODS = 5
@@ -100,15 +100,18 @@ def analyse(run: Path, cfg: dict) -> dict:
         lin = np.interp(t[sel], t_lin, wm.linear_elevation(t_lin, x_lin, x, depth))
         z_lin = harmonic(t[sel], lin, omega)
         lag = -np.angle(z / z_lin) / omega
-        res["gauges"][name] = {"x": x, "window": [t0, t0 + PERIODS * T],
-                               "reflection_back_s": t_back,
-                               "reflection_free": bool(t0 + PERIODS * T <= t_back),
-                               "height": 2 * abs(z), "height_error": 2 * abs(z) / H - 1,
-                               "period": mean_period(t[sel], gauges[name][sel]),
-                               "period_error": mean_period(t[sel], gauges[name][sel]) / T - 1,
-                               "phase_lag_s": float(lag),
-                               "viscous_estimate":
-                                   sig.gain * float(wm.viscous_decay(omega, depth, nu, x)) - 1}
+        res["gauges"][name] = {
+            "x": x,
+            "window": [t0, t0 + PERIODS * T],
+            "reflection_back_s": t_back,
+            "reflection_free": bool(t0 + PERIODS * T <= t_back),
+            "height": 2 * abs(z),
+            "height_error": 2 * abs(z) / H - 1,
+            "period": mean_period(t[sel], gauges[name][sel]),
+            "period_error": mean_period(t[sel], gauges[name][sel]) / T - 1,
+            "phase_lag_s": float(lag),
+            "viscous_estimate": sig.gain * float(wm.viscous_decay(omega, depth, nu, x)) - 1,
+        }
     for v in cfg["probes"]["velocity"]:
         name, (x, y) = v["name"], v["position"]
         t0 = ramp + x / cg
@@ -123,8 +126,9 @@ def analyse(run: Path, cfg: dict) -> dict:
     if "WG1" in g and "WG3" in g:
         res["wg3_over_wg1"] = g["WG3"]["height"] / g["WG1"]["height"]
     if "R1" in gauges and "R2" in gauges:  # Goda & Suzuki: Z_j = I e^{-ikx_j} + R e^{ikx_j}
-        x1, x2 = (next(q["x"] for q in cfg["probes"]["gauges"] if q["name"] == n)
-                  for n in ("R1", "R2"))
+        x1, x2 = (
+            next(q["x"] for q in cfg["probes"]["gauges"] if q["name"] == n) for n in ("R1", "R2")
+        )
         sel = t >= t[-1] - 2 * T
         z1, z2 = (harmonic(t[sel], gauges[n][sel], omega) for n in ("R1", "R2"))
         det = 2j * math.sin(k * (x2 - x1))
@@ -132,17 +136,21 @@ def analyse(run: Path, cfg: dict) -> dict:
         ref = (z2 * np.exp(-1j * k * x1) - z1 * np.exp(-1j * k * x2)) / det
         # the ramped train's full height must have gone to the absorber and come back
         back = ramp + reflection_back(min(x1, x2), x_abs, cg)
-        res["reflection"] = {"window": [float(t[sel][0]), float(t[-1])], "incident_height":
-                             2 * abs(inc), "reflected_height": 2 * abs(ref),
-                             "coefficient": abs(ref) / abs(inc),
-                             "full_reflection_back_s": back,
-                             "valid": bool(t[sel][0] >= back)}
+        res["reflection"] = {
+            "window": [float(t[sel][0]), float(t[-1])],
+            "incident_height": 2 * abs(inc),
+            "reflected_height": 2 * abs(ref),
+            "coefficient": abs(ref) / abs(inc),
+            "full_reflection_back_s": back,
+            "valid": bool(t[sel][0] >= back),
+        }
     res["target"] = {"height": H, "period": T, "depth": depth, "kh": k * depth}
     return res
 
 
 def plot(results: dict, runs: dict, cfg: dict, path: Path) -> None:
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -162,9 +170,10 @@ def plot(results: dict, runs: dict, cfg: dict, path: Path) -> None:
             ax.plot(d["time"], d[name], lw=1, label=f"SPH H/dx = {res}")
         ax.set_ylabel(f"{name} eta [m]")
         ax.set_xlim(0, cfg["case"]["end_time"])
-    for ax, v in zip(axes[len(names):], cfg["probes"]["velocity"]):
-        amp = wm.linear_velocity_amplitude(reg["height"], reg["period"], depth,
-                                           v["position"][1] - depth)
+    for ax, v in zip(axes[len(names) :], cfg["probes"]["velocity"]):
+        amp = wm.linear_velocity_amplitude(
+            reg["height"], reg["period"], depth, v["position"][1] - depth
+        )
         ax.axhline(amp, color="k", ls=":", lw=1, label="linear amplitude")
         ax.axhline(-amp, color="k", ls=":", lw=1)
         for res, run in runs.items():
@@ -180,42 +189,62 @@ def plot(results: dict, runs: dict, cfg: dict, path: Path) -> None:
 
 
 def table(results: dict) -> str:
-    rows = ["| H/dx | gauge | height [m] | error | artificial-viscosity decay estimate |"
-            " period [s] | error | phase lag [s] | window [s] (reflection back at) |",
-            "|---|---|---|---|---|---|---|---|---|"]
+    rows = [
+        "| H/dx | gauge | height [m] | error | artificial-viscosity decay estimate |"
+        " period [s] | error | phase lag [s] | window [s] (reflection back at) |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for res, r in results.items():
         for name, g in r["gauges"].items():
             back = g.get("reflection_back_s", math.inf)
             flag = "" if g.get("reflection_free", True) else ", inside"
-            rows.append(f"| {res} | {name} | {g['height']:.4f} | {100 * g['height_error']:+.1f} % |"
-                        f" {100 * g['viscous_estimate']:+.1f} % |"
-                        f" {g['period']:.4f} | {100 * g['period_error']:+.2f} % |"
-                        f" {g['phase_lag_s']:+.3f} |"
-                        f" {g['window'][0]:.1f}-{g['window'][1]:.1f} ({back:.1f}{flag}) |")
-    rows += ["", "| H/dx | WG3/WG1 | V1 u amplitude (linear) | V2 u amplitude (linear) |"
-             " reflection coefficient |", "|---|---|---|---|---|"]
+            rows.append(
+                f"| {res} | {name} | {g['height']:.4f} | {100 * g['height_error']:+.1f} % |"
+                f" {100 * g['viscous_estimate']:+.1f} % |"
+                f" {g['period']:.4f} | {100 * g['period_error']:+.2f} % |"
+                f" {g['phase_lag_s']:+.3f} |"
+                f" {g['window'][0]:.1f}-{g['window'][1]:.1f} ({back:.1f}{flag}) |"
+            )
+    rows += [
+        "",
+        "| H/dx | WG3/WG1 | V1 u amplitude (linear) | V2 u amplitude (linear) |"
+        " reflection coefficient |",
+        "|---|---|---|---|---|",
+    ]
     for res, r in results.items():
         v = r["velocity"]
-        cell = [f"{v[n]['u_amplitude']:.4f} ({v[n]['linear']:.4f}, {100 * v[n]['error']:+.1f} %)"
-                if n in v else "-" for n in ("V1", "V2")]
+        cell = [
+            f"{v[n]['u_amplitude']:.4f} ({v[n]['linear']:.4f}, {100 * v[n]['error']:+.1f} %)"
+            if n in v
+            else "-"
+            for n in ("V1", "V2")
+        ]
         refl = r.get("reflection", {})
         if "coefficient" not in refl:
             refl_cell = "-"
         elif refl.get("valid", True):
             refl_cell = f"{refl['coefficient']:.3f}"
         else:
-            refl_cell = (f"not measured: back at R1 from {refl['full_reflection_back_s']:.1f} s, "
-                         f"after the last two periods' start ({refl['window'][0]:.1f} s)")
+            refl_cell = (
+                f"not measured: back at R1 from {refl['full_reflection_back_s']:.1f} s, "
+                f"after the last two periods' start ({refl['window'][0]:.1f} s)"
+            )
         ratio = f"{r['wg3_over_wg1']:.3f}" if "wg3_over_wg1" in r else "-"
-        rows.append(f"| {res} | {ratio} | {cell[0]} | {cell[1]} |"
-                    f" {refl_cell} |")
-    rows += ["", "Issue 3 acceptance (stated for H/dx = 50): WG1 height within 5 %, WG3/WG1 >= 0.93,"
-             " period within 1 % (every gauge), V1 u amplitude within 10 %."]
+        rows.append(f"| {res} | {ratio} | {cell[0]} | {cell[1]} | {refl_cell} |")
+    rows += [
+        "",
+        "Acceptance (stated for H/dx = 50): WG1 height within 5 %, WG3/WG1 >= 0.93,"
+        " period within 1 % (every gauge), V1 u amplitude within 10 %.",
+    ]
     for res, r in results.items():
         checks = acceptance(r)
-        rows.append(f"- H/dx = {res}: " + ", ".join(
-            f"{k} {'not measured' if v is None else 'passes' if v else 'fails'}"
-            for k, v in checks.items()))
+        rows.append(
+            f"- H/dx = {res}: "
+            + ", ".join(
+                f"{k} {'not measured' if v is None else 'passes' if v else 'fails'}"
+                for k, v in checks.items()
+            )
+        )
     return "\n".join(rows)
 
 
@@ -223,10 +252,12 @@ def acceptance(r: dict) -> dict:
     g, v = r["gauges"], r["velocity"]
     """Pass (True), fail (False) or not measured in the run (None) for each criterion."""
     ratio = r.get("wg3_over_wg1")
-    return {"WG1 height": abs(g["WG1"]["height_error"]) <= 0.05 if "WG1" in g else None,
-            "WG3/WG1": None if ratio is None else ratio >= 0.93,
-            "period": all(abs(q["period_error"]) <= 0.01 for q in g.values()) if g else None,
-            "V1 amplitude": abs(v["V1"]["error"]) <= 0.10 if "V1" in v else None}
+    return {
+        "WG1 height": abs(g["WG1"]["height_error"]) <= 0.05 if "WG1" in g else None,
+        "WG3/WG1": None if ratio is None else ratio >= 0.93,
+        "period": all(abs(q["period_error"]) <= 0.01 for q in g.values()) if g else None,
+        "V1 amplitude": abs(v["V1"]["error"]) <= 0.10 if "V1" in v else None,
+    }
 
 
 def main(argv=None) -> int:
@@ -238,8 +269,13 @@ def main(argv=None) -> int:
     ap.add_argument("--alpha", type=float, help="scheme.alpha for the runs (default: the case's)")
     ap.add_argument("--absorber-nu", type=float, help="absorbers[0].nu for the runs [m^2/s]")
     ap.add_argument("--end-time", type=float, help="case.end_time for the runs [s]")
-    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                    help="more overrides for the runs (e.g. a longer flume)")
+    ap.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="more overrides for the runs (e.g. a longer flume)",
+    )
     ap.add_argument("--tag", help="suffix of the run folders and tables (default from the options)")
     args = ap.parse_args(argv)
     out = Path(args.out)
@@ -262,9 +298,24 @@ def main(argv=None) -> int:
             extra = [a for s_ in sets for a in ("--set", s_)]
             if args.end_time is not None:
                 extra += ["--end-time", str(args.end_time)]
-            subprocess.run([sys.executable, "-m", "taichi_sph.simulate", str(CASE), "--out",
-                            str(run), "--resolution", res, "--arch", args.arch, "--quiet",
-                            *extra], check=True, cwd=ROOT)
+            subprocess.run(
+                [
+                    sys.executable,
+                    "-m",
+                    "taichi_sph.simulate",
+                    str(CASE),
+                    "--out",
+                    str(run),
+                    "--resolution",
+                    res,
+                    "--arch",
+                    args.arch,
+                    "--quiet",
+                    *extra,
+                ],
+                check=True,
+                cwd=ROOT,
+            )
         if not (run / "probes/gauges.csv").is_file():
             print(f"H/dx = {res}: no run in {run}", file=sys.stderr)
             continue

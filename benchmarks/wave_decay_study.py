@@ -1,4 +1,4 @@
-"""Where the regular wave loses height: generation or propagation (issue 3; paper 4.1).
+"""Where the regular wave loses height: generation or propagation (paper 4.1).
 
 Runs the regular wave of configs/regular_h050.yaml (H = 0.5 m, T = 1.5 s, 0.1 m) in a flume of
 its own (20 m by default, the 5 m absorber at its end, a one-period ramp, the plain piston-theory
@@ -10,12 +10,13 @@ alone predicts (nu = alpha h c0 / 8, a ~ exp(-2 nu k^2 x / c_g)). Near the paddl
 tests the generation (linear piston theory, evanescent modes gone beyond ~h); its fall along the
 flume, less the viscous estimate, is what the rest of the scheme dissipates.
 
-    python benchmarks/wave_decay_study.py [--resolution 25] [--alpha A] [--length 20]
+    python -m benchmarks.wave_decay_study [--resolution 25] [--alpha A] [--length 20]
         [--end-time 12] [--set KEY=VALUE ...] [--tag NAME] [--out DIR] [--skip-run]
 
 Each run is out/<tag> (default tag: h<res>_alpha<A>); the table is out/<tag>.md and .json.
 At H/dx = 25 a run takes ~9 min on 2 cores (20 m, 12 s), at 50 about an hour.
 """
+
 import argparse
 import json
 import math
@@ -25,13 +26,12 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from benchmarks.regular_wave_study import harmonic, reflection_back
+from taichi_sph.flume import paddle as wm
+from taichi_sph.setup.config import load_case
+from validation.references import load_probe_csv, run_viscosity
 
-from taichi_sph import wavemaker as wm  # noqa: E402
-from taichi_sph.config import load_case  # noqa: E402
-from validation.references import load_probe_csv, run_viscosity  # noqa: E402
-from regular_wave_study import harmonic, reflection_back  # noqa: E402  (same folder)
+ROOT = Path(__file__).resolve().parents[1]
 
 CASE = ROOT / "configs" / "regular_h050.yaml"
 GAUGES = (0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0)
@@ -65,6 +65,7 @@ def analyse(run: Path, cfg: dict, length: float) -> dict:
     def height(a):  # twice the amplitude of the harmonic fit over the period from a
         sel = (t >= a) & (t < a + T)
         return 2.0 * abs(harmonic(t[sel], d[g["name"]][sel], omega))
+
     d = load_probe_csv(run / "probes/gauges.csv")
     t = d["time"]
     rows = []
@@ -75,35 +76,61 @@ def analyse(run: Path, cfg: dict, length: float) -> dict:
         heights = [height(a) for a in starts]
         if not heights:
             continue
-        rows.append({"name": g["name"], "x": x, "height": float(np.mean(heights)),
-                     "periods": len(heights), "error": float(np.mean(heights)) / H - 1,
-                     "viscous_estimate": float(wm.viscous_decay(omega, depth, nu, x)) - 1})
-    return {"nu": nu, "alpha": cfg["scheme"]["alpha"], "dx": info["dx"], "gauges": rows,
-            "wall_s": info.get("summary", {}).get("run_wall_s")}
+        rows.append(
+            {
+                "name": g["name"],
+                "x": x,
+                "height": float(np.mean(heights)),
+                "periods": len(heights),
+                "error": float(np.mean(heights)) / H - 1,
+                "viscous_estimate": float(wm.viscous_decay(omega, depth, nu, x)) - 1,
+            }
+        )
+    return {
+        "nu": nu,
+        "alpha": cfg["scheme"]["alpha"],
+        "dx": info["dx"],
+        "gauges": rows,
+        "wall_s": info.get("summary", {}).get("run_wall_s"),
+    }
 
 
 def table(res: dict, title: str) -> str:
-    out = [title, "", f"artificial viscosity nu = {res['nu']:.3g} m^2/s (alpha = {res['alpha']:g})",
-           "", "| gauge | x [m] | steady height [m] | error | viscous estimate | periods |",
-           "|---|---|---|---|---|---|"]
+    out = [
+        title,
+        "",
+        f"artificial viscosity nu = {res['nu']:.3g} m^2/s (alpha = {res['alpha']:g})",
+        "",
+        "| gauge | x [m] | steady height [m] | error | viscous estimate | periods |",
+        "|---|---|---|---|---|---|",
+    ]
     for g in res["gauges"]:
-        out.append(f"| {g['name']} | {g['x']:g} | {g['height']:.4f} | {100 * g['error']:+.1f} % |"
-                   f" {100 * g['viscous_estimate']:+.1f} % | {g['periods']} |")
+        out.append(
+            f"| {g['name']} | {g['x']:g} | {g['height']:.4f} | {100 * g['error']:+.1f} % |"
+            f" {100 * g['viscous_estimate']:+.1f} % | {g['periods']} |"
+        )
     if len(res["gauges"]) > 1:
         a, b = res["gauges"][0], res["gauges"][-1]
         fall = b["height"] / a["height"] - 1
         visc = (1 + b["viscous_estimate"]) / (1 + a["viscous_estimate"]) - 1
-        out += ["", f"from {a['x']:g} m to {b['x']:g} m: {100 * fall:+.1f} % "
-                f"(viscous estimate {100 * visc:+.1f} %, the rest {100 * (fall - visc):+.1f} %)"]
+        out += [
+            "",
+            f"from {a['x']:g} m to {b['x']:g} m: {100 * fall:+.1f} % "
+            f"(viscous estimate {100 * visc:+.1f} %, the rest {100 * (fall - visc):+.1f} %)",
+        ]
     return "\n".join(out)
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--resolution", default="25")
-    ap.add_argument("--length", type=float, default=20.0,
-                    help="flume length [m]; the absorber takes its last 5 m (default 20: no"
-                         " reflection reaches the gauges before 12 s)")
+    ap.add_argument(
+        "--length",
+        type=float,
+        default=20.0,
+        help="flume length [m]; the absorber takes its last 5 m (default 20: no"
+        " reflection reaches the gauges before 12 s)",
+    )
     ap.add_argument("--end-time", type=float, default=12.0, help="[s]")
     ap.add_argument("--alpha", type=float, help="scheme.alpha (default: the case's)")
     ap.add_argument("--set", action="append", default=[], help="more KEY=VALUE overrides")
@@ -121,15 +148,33 @@ def main(argv=None) -> int:
     run = out / tag
     if not args.skip_run:
         extra = [a for s_ in sets for a in ("--set", s_)]
-        subprocess.run([sys.executable, "-m", "taichi_sph.simulate", str(CASE), "--out", str(run),
-                        "--resolution", args.resolution, "--arch", args.arch, "--quiet", *extra],
-                       check=True, cwd=ROOT)
+        subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "taichi_sph.simulate",
+                str(CASE),
+                "--out",
+                str(run),
+                "--resolution",
+                args.resolution,
+                "--arch",
+                args.arch,
+                "--quiet",
+                *extra,
+            ],
+            check=True,
+            cwd=ROOT,
+        )
     if not (run / "probes/gauges.csv").is_file():
         print(f"no run in {run}", file=sys.stderr)
         return 1
     res = analyse(run, cfg, args.length)
-    md = table(res, f"Regular wave in a {args.length:g} m flume, H/dx = {args.resolution}, run {tag}"
-                    + (f" ({', '.join(args.set)})" if args.set else ""))
+    md = table(
+        res,
+        f"Regular wave in a {args.length:g} m flume, H/dx = {args.resolution}, run {tag}"
+        + (f" ({', '.join(args.set)})" if args.set else ""),
+    )
     out.mkdir(parents=True, exist_ok=True)
     (out / f"{tag}.json").write_text(json.dumps(res, indent=1))
     (out / f"{tag}.md").write_text(md + "\n")

@@ -1,4 +1,4 @@
-# Dam break against a vertical wall (Buchner 2002; Marrone et al. 2011), NUMERICS 11.
+# Dam break against a vertical wall (Buchner 2002; Marrone et al. 2011), numerics §11.
 # Column H = 0.6 m high and 2H wide at the left wall of a tank 5.366H long; pressure sensors on the
 # downstream (right) wall. Reference data: validation/data/buchner2002_P1.csv, _P2.csv (experiment)
 # and decourcy2024_wall_*mm.csv (converged delta-SPH).
@@ -10,7 +10,7 @@ resolution:
   h_over_dx: 40
 physics:
   gravity: [0.0, -9.81]
-  u_ref: 4.852              # m/s, 2 sqrt(gH): the front speed sets Ma = 0.1 (NUMERICS 2)
+  u_ref: 4.852              # m/s, 2 sqrt(gH): the front speed sets Ma = 0.1 (numerics §2)
 fluid:
   - name: column
     box: [0.0, 0.0, 1.2, 0.6]

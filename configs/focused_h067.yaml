@@ -1,5 +1,5 @@
 # Freak wave (focused wave group) in a still-water depth of 0.67 m, no platform (paper 4.2;
-# NUMERICS 9-10). The paper's measured paddle records are not available: the paddle record
+# numerics §9–10). The paper's measured paddle records are not available: the paddle record
 # focused_h067_paddle.csv next to this file was synthesised by linear theory from the
 # wavemaker.focused parameters below (JONSWAP/NewWave amplitudes, 0.35-1.0 Hz, peak at the
 # paper's characteristic period T = 1.563 s), tuned with validation/focused_tuning.py so that the

@@ -1,4 +1,4 @@
-# Freak-wave slamming on the fixed platform deck (paper 3, 5, 6; NUMERICS 10), single phase,
+# Freak-wave slamming on the fixed platform deck (paper 3, 5, 6; numerics §10), single phase,
 # still-water depth 0.70 m: the flume and paddle record of focused_h070_sph.yaml (the group
 # tuned in SPH) plus the platform (0.5 m x 0.12 m, front face at x = 12.757 m, bottom at
 # H_b = 0.7485 m above the flume bottom,
@@ -44,7 +44,7 @@ probes:
     - {name: BP1, segment: [[12.787, 0.7485], [12.797, 0.7485]], samples: 5}   # 35 mm behind front
     - {name: BP2, segment: [[13.002, 0.7485], [13.012, 0.7485]], samples: 5}   # mid-deck
   green_water:
-    - {name: V_G, box: [12.757, 0.8685, 13.257, 3.0]}  # water above the deck (NUMERICS 10)
+    - {name: V_G, box: [12.757, 0.8685, 13.257, 3.0]}  # water above the deck (numerics §10)
   regions:
     - {name: under_deck, box: [12.757, 0.6485, 13.257, 0.7485]}   # 0.1 m below the deck: voids
 output:

@@ -1,4 +1,4 @@
-# Hydrostatic tank (NUMERICS 11): a still water column must settle to p = rho0 g (H - y).
+# Hydrostatic tank (numerics §11): a still water column must settle to p = rho0 g (H - y).
 case:
   name: hydrostatic
   description: water column of depth H = 0.5 m at rest in a 1 m wide tank

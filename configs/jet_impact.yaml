@@ -6,7 +6,7 @@
 # slug's tail arrives (1.7 s): over t = 0.6-1.4 s the wall pressure should follow
 # p / (rho U^2 / 2) = 1 - s^2, y = (4b / pi)(artanh s + arctan s), and the wall's horizontal force
 # should equal the slug's momentum flux rho U^2 b = 100 N/m. It tests the wall (Adami pressure
-# extrapolation, NUMERICS 8) under an impact with a known answer, where the dam break has none.
+# extrapolation, numerics §8) under an impact with a known answer, where the dam break has none.
 case:
   name: jet_impact
   end_time: 1.45            # s: the slug's tail is at the wall at 1.7 s

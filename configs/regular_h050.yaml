@@ -1,4 +1,4 @@
-# Regular-wave test of the numerical flume (paper 4.1; NUMERICS 9-10): still water 0.5 m,
+# Regular-wave test of the numerical flume (paper 4.1; numerics §9–10): still water 0.5 m,
 # T = 1.5 s, H = 0.1 m (kh = 1.112, lambda = 2.825 m) from linear piston theory, no platform.
 # Gauges and velocity probes at the paper's positions; a 2 lambda absorber (alpha = 0.6, ramped
 # over its first 2 m) ends the flume. Resolution study: benchmarks/regular_wave_study.py.

@@ -3,6 +3,7 @@
 Exit codes: 0 done, 2 a mistake in the case or the command (one line, no traceback),
 3 the simulation became unphysical (message says when, where, which quantity).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -13,39 +14,65 @@ import sys
 import time
 from pathlib import Path
 
-from . import __version__
-from .config import ConfigError, load_case, with_new_defaults
-from .runtime import ARCHS
+from taichi_sph._version import __version__
+from taichi_sph.runner.runtime import ARCHS
+from taichi_sph.setup.config import ConfigError, load_case, with_new_defaults
 
 ARCH_ENV = "TAICHI_SPH_ARCH"  # backend of every run that does not pass --arch (e.g. the tests)
 
 
 def parse_args(argv=None):
-    ap = argparse.ArgumentParser(prog="python -m taichi_sph.simulate",
-                                 description="Run a delta+ SPH case.")
+    ap = argparse.ArgumentParser(
+        prog="python -m taichi_sph.simulate", description="Run a delta+ SPH case."
+    )
     ap.add_argument("case", help="YAML case file (see docs/config.md)")
     ap.add_argument("--out", help="run directory (default: output.dir or runs/<case.name>)")
-    ap.add_argument("--arch", choices=ARCHS,
-                    help=f"Taichi backend (default: ${ARCH_ENV} if set, else runtime.arch, cpu)")
-    ap.add_argument("--resolution", type=float, metavar="H_OVER_DX",
-                    help="particles per reference depth (resolution.h_over_dx)")
+    ap.add_argument(
+        "--arch",
+        choices=ARCHS,
+        help=f"Taichi backend (default: ${ARCH_ENV} if set, else runtime.arch, cpu)",
+    )
+    ap.add_argument(
+        "--resolution",
+        type=float,
+        metavar="H_OVER_DX",
+        help="particles per reference depth (resolution.h_over_dx)",
+    )
     ap.add_argument("--end-time", type=float, metavar="T", help="simulated end time [s]")
-    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                    help="override a case key, e.g. --set scheme.tic=false (repeatable)")
+    ap.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a case key, e.g. --set scheme.tic=false (repeatable)",
+    )
     ap.add_argument("--resume", action="store_true", help="continue from the last checkpoint")
-    ap.add_argument("--branch-from", metavar="RUN_DIR",
-                    help="start from the latest checkpoint of another run of the same case "
-                         "(only scheme, output, runtime and case.end_time may differ), e.g. "
-                         "TIC off from shortly before the impact")
-    ap.add_argument("--start-from", metavar="RUN_DIR",
-                    help="warm start: take the water of another run (same fluid, paddle and "
-                         "resolution; this case may add walls, e.g. a flume run for a deck case) "
-                         "from its snapshot nearest to --start-at")
-    ap.add_argument("--start-at", type=float, metavar="T",
-                    help="time [s] of the precursor state for --start-from")
+    ap.add_argument(
+        "--branch-from",
+        metavar="RUN_DIR",
+        help="start from the latest checkpoint of another run of the same case "
+        "(only scheme, output, runtime and case.end_time may differ), e.g. "
+        "TIC off from shortly before the impact",
+    )
+    ap.add_argument(
+        "--start-from",
+        metavar="RUN_DIR",
+        help="warm start: take the water of another run (same fluid, paddle and "
+        "resolution; this case may add walls, e.g. a flume run for a deck case) "
+        "from its snapshot nearest to --start-at",
+    )
+    ap.add_argument(
+        "--start-at",
+        type=float,
+        metavar="T",
+        help="time [s] of the precursor state for --start-from",
+    )
     ap.add_argument("--quiet", action="store_true", help="no progress line")
-    ap.add_argument("--live", action="store_true",
-                    help="live particle view (Taichi GGUI: needs a display and Vulkan)")
+    ap.add_argument(
+        "--live",
+        action="store_true",
+        help="live particle view (Taichi GGUI: needs a display and Vulkan)",
+    )
     return ap.parse_args(argv)
 
 
@@ -104,127 +131,170 @@ def _versions() -> dict:
     import numpy
     import taichi
 
-    return {"taichi_sph": __version__, "taichi": ".".join(map(str, taichi.__version__)),
-            "numpy": numpy.__version__, "meshio": meshio.__version__,
-            "python": platform.python_version(), "platform": platform.platform()}
+    return {
+        "taichi_sph": __version__,
+        "taichi": ".".join(map(str, taichi.__version__)),
+        "numpy": numpy.__version__,
+        "meshio": meshio.__version__,
+        "python": platform.python_version(),
+        "platform": platform.platform(),
+    }
 
 
-def main(argv=None) -> int:
-    args = parse_args(argv)
-    try:
-        cfg = resolved_config(args)
-        from . import case as case_mod
+def _build_case(cfg: dict, args):
+    """The case, with the precursor's water when warm-started: (case, started or None)."""
+    from taichi_sph.setup import case as case_mod
 
-        case = case_mod.build(cfg)
-        started = None
-        if (args.start_from is None) != (args.start_at is None):
-            raise ConfigError("--start-from and --start-at go together")
-        if args.start_from is not None:
-            if args.resume or args.branch_from:
-                raise ConfigError("--start-from excludes --resume and --branch-from (a resumed "
-                                  "warm-started run continues from its own checkpoint)")
-            from .precursor import warm_start
+    case = case_mod.build(cfg)
+    if (args.start_from is None) != (args.start_at is None):
+        raise ConfigError("--start-from and --start-at go together")
+    if args.start_from is None:
+        return case, None
+    if args.resume or args.branch_from:
+        raise ConfigError(
+            "--start-from excludes --resume and --branch-from (a resumed "
+            "warm-started run continues from its own checkpoint)"
+        )
+    from taichi_sph.setup.warm_start import warm_start
 
-            started = warm_start(case, Path(args.start_from), args.start_at)
-    except ConfigError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    run_dir = Path(cfg["output"]["dir"] or f"runs/{cfg['case']['name']}")
-    run_json = run_dir / "run.json"
-    public_cfg = {k: v for k, v in cfg.items() if not k.startswith("_")}
-    branch = None
-    if args.branch_from:
-        if args.resume:
-            print("error: --branch-from and --resume exclude each other", file=sys.stderr)
-            return 2
-        parent = Path(args.branch_from)
-        parent_json = parent / "run.json"
-        if not parent_json.exists() or not (parent / "checkpoints/latest.json").exists():
-            print(f"error: --branch-from: {parent} holds no run with a checkpoint "
-                  f"(run.json and checkpoints/latest.json)", file=sys.stderr)
-            return 2
-        if parent.resolve() == run_dir.resolve():
-            print("error: --branch-from: the new run needs its own --out directory",
-                  file=sys.stderr)
-            return 2
-        parent_info = json.loads(parent_json.read_text())
-        parent_cfg = with_new_defaults(parent_info["config"])
-        diff = _resume_differences(parent_cfg, public_cfg, BRANCH_FREE)
-        if diff:
-            print(f"error: --branch-from: the case differs from {parent_json} in: "
-                  f"{', '.join(diff)} (only {', '.join(BRANCH_FREE)} and case.end_time may "
-                  f"change)", file=sys.stderr)
-            return 2
-        changed = _changed_keys({k: parent_cfg[k] for k in BRANCH_FREE},
-                                {k: public_cfg[k] for k in BRANCH_FREE})
-        changed.pop("output.dir", None)
-        branch = {"run": str(parent), "changed": changed}
-        # a branch of a warm-started run records the same start
-        branch["started_from"] = parent_info.get("started_from")
+    return case, warm_start(case, cfg, Path(args.start_from), args.start_at)
+
+
+def _check_branch(args, run_dir: Path, public_cfg: dict) -> dict | None:
+    """What a --branch-from run records under branched_from (None without it)."""
+    if not args.branch_from:
+        return None
     if args.resume:
-        if not run_json.exists():
-            print(f"error: --resume: {run_json} does not exist", file=sys.stderr)
-            return 2
-        diff = _resume_differences(json.loads(run_json.read_text())["config"], public_cfg)
-        if diff:
-            print(f"error: --resume: the case differs from the run's run.json in: "
-                  f"{', '.join(diff)} (only case.end_time, runtime.arch and runtime.threads "
-                  f"may change)", file=sys.stderr)
-            return 2
+        raise ConfigError("--branch-from and --resume exclude each other")
+    parent = Path(args.branch_from)
+    parent_json = parent / "run.json"
+    if not parent_json.exists() or not (parent / "checkpoints/latest.json").exists():
+        raise ConfigError(
+            f"--branch-from: {parent} holds no run with a checkpoint "
+            f"(run.json and checkpoints/latest.json)"
+        )
+    if parent.resolve() == run_dir.resolve():
+        raise ConfigError("--branch-from: the new run needs its own --out directory")
+    parent_info = json.loads(parent_json.read_text())
+    parent_cfg = with_new_defaults(parent_info["config"])
+    diff = _resume_differences(parent_cfg, public_cfg, BRANCH_FREE)
+    if diff:
+        raise ConfigError(
+            f"--branch-from: the case differs from {parent_json} in: "
+            f"{', '.join(diff)} (only {', '.join(BRANCH_FREE)} and case.end_time "
+            f"may change)"
+        )
+    changed = _changed_keys(
+        {k: parent_cfg[k] for k in BRANCH_FREE}, {k: public_cfg[k] for k in BRANCH_FREE}
+    )
+    changed.pop("output.dir", None)
+    # a branch of a warm-started run records the same start
+    return {"run": str(parent), "changed": changed, "started_from": parent_info.get("started_from")}
 
-    from . import output, runtime
+
+def _check_resume(args, run_json: Path, public_cfg: dict) -> None:
+    if not args.resume:
+        return
+    if not run_json.exists():
+        raise ConfigError(f"--resume: {run_json} does not exist")
+    diff = _resume_differences(json.loads(run_json.read_text())["config"], public_cfg)
+    if diff:
+        raise ConfigError(
+            f"--resume: the case differs from the run's run.json in: "
+            f"{', '.join(diff)} (only case.end_time, runtime.arch and "
+            f"runtime.threads may change)"
+        )
+
+
+def _start_backend(cfg: dict) -> dict:
+    from taichi_sph.runner import runtime
 
     try:
-        info = runtime.init(cfg["runtime"]["arch"], cfg["runtime"]["precision"],
-                            cfg["runtime"]["threads"])
+        return runtime.init(
+            cfg["runtime"]["arch"], cfg["runtime"]["precision"], cfg["runtime"]["threads"]
+        )
     except runtime.BackendError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    from .solver import Simulation, SimulationError
+        raise ConfigError(str(exc)) from None
 
-    run_dir.mkdir(parents=True, exist_ok=True)
-    c0 = case.phases[0]["c0"]
-    print(f"taichi_sph {__version__}: {cfg['case']['name']} on {info['arch']}, "
-          f"{info['precision']} fields, f64 positions; {case.counts['fluid']} fluid + "
-          f"{case.counts['ghost']} ghost particles, dx = {case.dx:.5g} m, c0 = {c0:.4g} m/s",
-          file=sys.stderr)
-    record = {"status": "running", "config": public_cfg, "case_file": cfg["_source"],
-              "versions": _versions(), "backend": info, "particles": case.counts,
-              "dx": case.dx, "h": case.h, "c0": c0, "u_ref": case.u_ref,
-              "started": time.strftime("%Y-%m-%dT%H:%M:%S")}
+
+def _run_record(args, cfg: dict, public_cfg: dict, case, info: dict, run_json: Path) -> dict:
+    """run.json of a run that starts now (a resumed run keeps its earlier parts' records)."""
+    record = {
+        "status": "running",
+        "config": public_cfg,
+        "case_file": cfg["_source"],
+        "versions": _versions(),
+        "backend": info,
+        "particles": case.counts,
+        "dx": case.dx,
+        "h": case.h,
+        "c0": case.phases[0].c0,
+        "u_ref": case.u_ref,
+        "started": time.strftime("%Y-%m-%dT%H:%M:%S"),
+    }
     if args.resume and run_json.exists():
         old = json.loads(run_json.read_text())
         # a part killed before it finished left no summary: keep the last finished part's
         record["previous"] = old.get("summary") or old.get("previous")
         record["branched_from"] = old.get("branched_from")
         record["started_from"] = old.get("started_from")
+    return record
+
+
+def _announce(cfg: dict, case, info: dict, started, branch, meta) -> None:
+    print(
+        f"taichi_sph {__version__}: {cfg['case']['name']} on {info['arch']}, "
+        f"{info['precision']} fields, f64 positions; {case.counts['fluid']} fluid + "
+        f"{case.counts['ghost']} ghost particles, dx = {case.dx:.5g} m, "
+        f"c0 = {case.phases[0].c0:.4g} m/s",
+        file=sys.stderr,
+    )
     if started is not None:
-        record["started_from"] = started
-        print(f"warm start from {started['run']}/snapshots/{started['snapshot']} at "
-              f"t = {started['t']:.6g} s", file=sys.stderr)
+        print(
+            f"warm start from {started['run']}/snapshots/{started['snapshot']} at "
+            f"t = {started['t']:.6g} s",
+            file=sys.stderr,
+        )
     if branch is not None:
-        meta = output.branch_run(Path(args.branch_from), run_dir)
-        branch.update(t=meta["t"], steps=meta["steps"])
-        record["started_from"] = branch.pop("started_from")
-        record["branched_from"] = branch
-        print(f"branch of {branch['run']} at t = {meta['t']:.6g} s; changed: "
-              + (", ".join(f"{k} {v[0]} -> {v[1]}" for k, v in branch["changed"].items())
-                 or "nothing"), file=sys.stderr)
+        print(
+            f"branch of {branch['run']} at t = {meta['t']:.6g} s; changed: "
+            + (
+                ", ".join(f"{k} {v[0]} -> {v[1]}" for k, v in branch["changed"].items())
+                or "nothing"
+            ),
+            file=sys.stderr,
+        )
+
+
+def _execute(args, case, run_dir: Path, info: dict, record: dict, started, resume: bool) -> int:
+    """Build the simulation, run it, keep run.json current; the exit code."""
+    from taichi_sph.output import writers as output
+    from taichi_sph.runner.simulation import Simulation, SimulationError
+
+    run_json = run_dir / "run.json"
     t0 = time.perf_counter()
     try:
-        sim = Simulation(case, run_dir, info, resume=args.resume or branch is not None,
-                         quiet=args.quiet, live=args.live,
-                         start_time=started["t"] if started else 0.0)
-        record["dt"] = sim.solver.dt
-        record["resumed_from"] = sim.resumed_from
+        sim = Simulation(
+            case,
+            run_dir,
+            info,
+            resume=resume,
+            quiet=args.quiet,
+            live=args.live,
+            start_time=started["t"] if started else 0.0,
+        )
+        record.update(
+            dt=sim.solver.dt, resumed_from=sim.resumed_from, probe_units=sim.probe_units()
+        )
         compile_and_setup = time.perf_counter() - t0
         output.write_json(run_json, record)
         summary = sim.run()
     except SimulationError as exc:
         record.update(status="failed", error=str(exc))
         output.write_json(run_json, record)
-        print(f"error: {exc}\n(the last good snapshot is in {run_dir / 'snapshots'})",
-              file=sys.stderr)
+        print(
+            f"error: {exc}\n(the last good snapshot is in {run_dir / 'snapshots'})", file=sys.stderr
+        )
         return 3
     summary.update(setup_s=compile_and_setup, total_wall_s=time.perf_counter() - t0)
     # the whole run over its --resume parts: checkpoints carry the stepping time before them,
@@ -232,10 +302,44 @@ def main(argv=None) -> int:
     summary["run_wall_s"] = summary.pop("run_stepping_wall_s") + compile_and_setup
     record.update(status="complete", summary=summary)
     output.write_json(run_json, record)
-    print(f"done: t = {summary['t_end']:.4g} s in {summary['steps']} steps, "
-          f"{summary['wall_s']:.1f} s wall ({summary['setup_s']:.1f} s set-up), "
-          f"{summary['particle_steps_per_s']:.3g} particle-steps/s -> {run_dir}", file=sys.stderr)
+    print(
+        f"done: t = {summary['t_end']:.4g} s in {summary['steps']} steps, "
+        f"{summary['wall_s']:.1f} s wall ({summary['setup_s']:.1f} s set-up), "
+        f"{summary['particle_steps_per_s']:.3g} particle-steps/s -> {run_dir}",
+        file=sys.stderr,
+    )
     return 0
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    try:
+        cfg = resolved_config(args)
+        case, started = _build_case(cfg, args)
+        run_dir = Path(cfg["output"]["dir"] or f"runs/{cfg['case']['name']}")
+        public_cfg = {k: v for k, v in cfg.items() if not k.startswith("_")}
+        branch = _check_branch(args, run_dir, public_cfg)
+        _check_resume(args, run_dir / "run.json", public_cfg)
+        info = _start_backend(cfg)
+    except ConfigError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    from taichi_sph.output import writers as output
+
+    run_dir.mkdir(parents=True, exist_ok=True)
+    record = _run_record(args, cfg, public_cfg, case, info, run_dir / "run.json")
+    if started is not None:
+        record["started_from"] = started
+    meta = None
+    if branch is not None:
+        meta = output.branch_run(Path(args.branch_from), run_dir)
+        branch.update(t=meta["t"], steps=meta["steps"])
+        record["started_from"] = branch.pop("started_from")
+        record["branched_from"] = branch
+    _announce(cfg, case, info, started, branch, meta)
+    return _execute(
+        args, case, run_dir, info, record, started, resume=args.resume or branch is not None
+    )
 
 
 if __name__ == "__main__":

@@ -1,22 +1,23 @@
 import os
-import sys
 from pathlib import Path
 
 import pytest
 
-from taichi_sph.runtime import ARCHS
+from taichi_sph.runner.runtime import ARCHS
 from taichi_sph.simulate import ARCH_ENV  # its default backend; set by --arch below
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))  # the validation package (reference data and metrics)
 
 CONFIGS = ROOT / "configs"
 
 
 def pytest_addoption(parser):
-    parser.addoption("--arch", choices=ARCHS,
-                     default=os.environ.get(ARCH_ENV, "cpu"),
-                     help="Taichi backend of every run the tests make (default: cpu)")
+    parser.addoption(
+        "--arch",
+        choices=ARCHS,
+        default=os.environ.get(ARCH_ENV, "cpu"),
+        help="Taichi backend of every run the tests make (default: cpu)",
+    )
 
 
 def pytest_configure(config):
@@ -43,6 +44,6 @@ def run_case(name: str, out: Path, *sets: str, args=()) -> Path:
 
 @pytest.fixture(scope="session")
 def taichi_backend():
-    from taichi_sph import runtime
+    from taichi_sph.runner import runtime
 
     return runtime.init(suite_arch(), "f64")

@@ -1,42 +1,57 @@
 """Case-file validation: every mistake stops the run before compiling, with one clear line."""
+
 import subprocess
 import sys
 
 import pytest
 import yaml
 
-from taichi_sph.config import ConfigError, load_case, markdown_reference, resolve
-
 from conftest import CONFIGS, ROOT
+from taichi_sph.setup.config import ConfigError, load_case, markdown_reference, resolve
 
 
 def base():
     return {"fluid": [{"box": [0, 0, 1, 1]}]}
 
 
-@pytest.mark.parametrize("raw, words", [
-    ({"scheme": {"cfll": 1.0}}, ["scheme.cfll", "unknown key", "cfl"]),
-    ({"scheme": {"cfl": 3.0}}, ["scheme.cfl", "3.0", "<= 2"]),
-    ({"scheme": {"tic": "yes"}}, ["scheme.tic", "true or false"]),
-    ({"case": {"end_time": -1}}, ["case.end_time", "> 0"]),
-    ({"runtime": {"arch": "tpu"}}, ["runtime.arch", "one of cpu, cuda, vulkan, auto"]),
-    ({"physics": {"gravity": [0, -9.81, 0]}}, ["physics.gravity", "2 numbers"]),
-    ({"walls": [{"type": "tank"}]}, ["walls[0].box", "required"]),
-    ({"walls": [{"type": "box", "box": [0, 0, 1, 1]}]}, ["walls[0].type", "tank"]),
-    ({"walls": [{"type": "rectangle", "box": [-1, 0, 0, 1], "motion": {"type": "wavemaker"}}]},
-     ["wavemaker.source", "walls[0]", "file, regular or focused"]),
-    ({"wavemaker": {"source": "file"}}, ["wavemaker.file", "required"]),
-    ({"wavemaker": {"source": "regular", "regular": {"period": 0}}},
-     ["wavemaker.regular.period", "> 0"]),
-    ({"wavemaker": {"focused": {"spectrum": "pm"}}}, ["wavemaker.focused.spectrum", "jonswap"]),
-    ({"wavemaker": {"focused": {"f_min": 1.2}}}, ["wavemaker.focused.f_min", "below"]),
-    ({"absorbers": [{"box": [0, 0, 1, 1], "ramp": "x"}]}, ["absorbers[0].ramp", "+x"]),
-    ({"probes": {"gauges": [{"name": "G", "x": 1}, {"name": "G", "x": 2}]}},
-     ["probes.gauges", "unique"]),
-    ({"probes": {"velocity": [{"name": "V", "position": [1]}]}},
-     ["probes.velocity[0].position", "2 numbers"]),
-    ({"scheme": {"shifting": "sometimes"}}, ["scheme.shifting", "true, false or auto"]),
-])
+@pytest.mark.parametrize(
+    "raw, words",
+    [
+        ({"scheme": {"cfll": 1.0}}, ["scheme.cfll", "unknown key", "cfl"]),
+        ({"scheme": {"cfl": 3.0}}, ["scheme.cfl", "3.0", "<= 2"]),
+        ({"scheme": {"tic": "yes"}}, ["scheme.tic", "true or false"]),
+        ({"case": {"end_time": -1}}, ["case.end_time", "> 0"]),
+        ({"runtime": {"arch": "tpu"}}, ["runtime.arch", "one of cpu, cuda, vulkan, auto"]),
+        ({"physics": {"gravity": [0, -9.81, 0]}}, ["physics.gravity", "2 numbers"]),
+        ({"walls": [{"type": "tank"}]}, ["walls[0].box", "required"]),
+        ({"walls": [{"type": "box", "box": [0, 0, 1, 1]}]}, ["walls[0].type", "tank"]),
+        (
+            {
+                "walls": [
+                    {"type": "rectangle", "box": [-1, 0, 0, 1], "motion": {"type": "wavemaker"}}
+                ]
+            },
+            ["wavemaker.source", "walls[0]", "file, regular or focused"],
+        ),
+        ({"wavemaker": {"source": "file"}}, ["wavemaker.file", "required"]),
+        (
+            {"wavemaker": {"source": "regular", "regular": {"period": 0}}},
+            ["wavemaker.regular.period", "> 0"],
+        ),
+        ({"wavemaker": {"focused": {"spectrum": "pm"}}}, ["wavemaker.focused.spectrum", "jonswap"]),
+        ({"wavemaker": {"focused": {"f_min": 1.2}}}, ["wavemaker.focused.f_min", "below"]),
+        ({"absorbers": [{"box": [0, 0, 1, 1], "ramp": "x"}]}, ["absorbers[0].ramp", "+x"]),
+        (
+            {"probes": {"gauges": [{"name": "G", "x": 1}, {"name": "G", "x": 2}]}},
+            ["probes.gauges", "unique"],
+        ),
+        (
+            {"probes": {"velocity": [{"name": "V", "position": [1]}]}},
+            ["probes.velocity[0].position", "2 numbers"],
+        ),
+        ({"scheme": {"shifting": "sometimes"}}, ["scheme.shifting", "true, false or auto"]),
+    ],
+)
 def test_mistakes_name_key_value_and_allowed(raw, words):
     cfg = base()
     cfg.update(raw)
@@ -48,10 +63,13 @@ def test_mistakes_name_key_value_and_allowed(raw, words):
         assert w in msg, msg
 
 
-def test_shifting_auto_follows_tic():
-    assert resolve(base())["scheme"]["shifting"] is True
-    assert resolve(base(), ["scheme.tic=false"])["scheme"]["shifting"] is False
-    assert resolve(base(), ["scheme.tic=false", "scheme.shifting=true"])["scheme"]["shifting"] is True
+def test_shifting_auto_follows_tic_and_validation_leaves_the_value_alone():
+    from taichi_sph.setup.case import shifting_on
+
+    assert resolve(base())["scheme"]["shifting"] == "auto"  # derived in the case, not rewritten
+    assert shifting_on(resolve(base())["scheme"]) is True
+    assert shifting_on(resolve(base(), ["scheme.tic=false"])["scheme"]) is False
+    assert shifting_on(resolve(base(), ["scheme.tic=false", "scheme.shifting=true"])["scheme"])
 
 
 def test_defaults_and_dotted_overrides():
@@ -68,18 +86,28 @@ def test_every_shipped_case_is_valid():
 
 def test_reference_table_lists_every_key():
     table = markdown_reference()
-    for key in ("scheme.tic", "walls[].motion.amplitude", "probes.pressure[].segment",
-                "runtime.precision", "output.checkpoint_interval"):
+    for key in (
+        "scheme.tic",
+        "walls[].motion.amplitude",
+        "probes.pressure[].segment",
+        "runtime.precision",
+        "output.checkpoint_interval",
+    ):
         assert f"| {key} |" in table
-    assert (ROOT / "docs/config.md").read_text().count("|") >= table.count("|") - 2, \
-        "docs/config.md is stale: python -m taichi_sph.config > docs/config.md"
+    assert (ROOT / "docs/config.md").read_text().count("|") >= table.count("|") - 2, (
+        "docs/config.md is stale: python -m taichi_sph.setup.config > docs/config.md"
+    )
 
 
 def test_cli_reports_a_mistake_in_one_line_with_exit_2(tmp_path):
     case = tmp_path / "bad.yaml"
     case.write_text(yaml.safe_dump({"fluid": [{"box": [0, 0, 1, 1]}], "scheme": {"delta": "x"}}))
-    res = subprocess.run([sys.executable, "-m", "taichi_sph.simulate", str(case)],
-                         capture_output=True, text=True, cwd=tmp_path)
+    res = subprocess.run(
+        [sys.executable, "-m", "taichi_sph.simulate", str(case)],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
     assert res.returncode == 2
     assert "Traceback" not in res.stderr
     assert "scheme.delta = 'x': must be a number" in res.stderr
@@ -101,8 +129,10 @@ def test_backend_from_the_environment_is_checked_and_the_flag_wins(monkeypatch):
 
 def test_extends_merges_mappings_replaces_lists_and_keeps_parent_paths(tmp_path):
     child = tmp_path / "child.yaml"
-    child.write_text(f"extends: {CONFIGS / 'focused_h065.yaml'}\ncase: {{name: child}}\n"
-                     "probes:\n  gauges: [{name: G, x: 1.0}]\n")
+    child.write_text(
+        f"extends: {CONFIGS / 'focused_h065.yaml'}\ncase: {{name: child}}\n"
+        "probes:\n  gauges: [{name: G, x: 1.0}]\n"
+    )
     cfg = load_case(child)
     parent = load_case(CONFIGS / "focused_h065.yaml")
     assert cfg["case"]["name"] == "child"
@@ -110,7 +140,8 @@ def test_extends_merges_mappings_replaces_lists_and_keeps_parent_paths(tmp_path)
     assert [g["name"] for g in cfg["probes"]["gauges"]] == ["G"]  # list replaced
     assert cfg["probes"]["velocity"] == parent["probes"]["velocity"]
     assert (tmp_path / cfg["wavemaker"]["file"]).resolve() == (
-        CONFIGS / "focused_h065_paddle.csv").resolve()
+        CONFIGS / "focused_h065_paddle.csv"
+    ).resolve()
     loop = tmp_path / "loop.yaml"
     loop.write_text("extends: loop.yaml\n")
     with pytest.raises(ConfigError, match="loop"):
@@ -120,7 +151,7 @@ def test_extends_merges_mappings_replaces_lists_and_keeps_parent_paths(tmp_path)
 def test_three_dimensional_case_defaults_and_two_dimensional_only_features():
     """dim = 3: per-axis defaults written for (x, y-up) gain a zero y axis, z is up; the 2D-only
     features stop the build with one line naming them."""
-    from taichi_sph.case import build
+    from taichi_sph.setup.case import build
 
     raw = {"case": {"dim": 3}, "fluid": [{"box": [0, 0, 0, 1, 1, 1]}]}
     cfg = resolve(raw)

@@ -1,19 +1,24 @@
 """Buchner (2002) dam break: wall pressure at P1 and P2 against the experiment (H/dx = 40).
 
-Tolerances from the issue, in t sqrt(g/H) and p/(rho g H). The first-impact plateau is not yet
-within tolerance at this resolution (the run-up film is one or two particles thick, so P1 rises
-over 0.4 instead of jumping) and the P2 peak is over-predicted; both checks are expected
-failures (strict: they turn red the day they pass) until the scheme gets them right. The
-plateau depends steeply on height (2.7-3.0 mean 1.46 at y = 0.03 m, 0.37 at 0.115 m, 0.085 at
-0.151-0.160 m, measured at H/dx = 40): the free-slip front is a thin wedge (README, validation).
-That profile is checked against the converged delta-SPH of De Courcy et al. (2024) at 30, 60 and
-160 mm up the wall, where it agrees within 0.06 rho g H.
+Tolerances of the dam break's acceptance criteria, in t sqrt(g/H) and p/(rho g H). The first-
+impact plateau is not yet within tolerance at this resolution (the run-up film is one or two
+particles thick, so P1 rises over 0.4 instead of jumping) and the P2 peak is over-predicted;
+both checks are expected failures (strict: they turn red the day they pass) until the scheme
+gets them right. The plateau depends steeply on height (2.7-3.0 mean 1.46 at y = 0.03 m, 0.37 at
+0.115 m, 0.085 at 0.151-0.160 m, measured at H/dx = 40): the free-slip front is a thin wedge
+(README, validation). That profile is checked against the converged delta-SPH of De Courcy et
+al. (2024) at 30, 60 and 160 mm up the wall, where it agrees within 0.06 rho g H.
 """
+
 import pytest
 
 from conftest import run_case
-from validation.references import (P2_RISE_WINDOWS, dambreak_metrics, dambreak_quasi_steady_p1,
-                                   dambreak_wall_profile)
+from validation.references import (
+    P2_RISE_WINDOWS,
+    dambreak_metrics,
+    dambreak_quasi_steady_p1,
+    dambreak_wall_profile,
+)
 
 
 @pytest.fixture(scope="module")
@@ -49,7 +54,7 @@ def test_wall_pressure_profile_matches_converged_delta_sph(run):
 
 
 def test_impact_arrival_time(metrics):
-    assert abs(metrics["arrival_sim"] - 2.47) < 0.15, metrics
+    assert abs(metrics["arrival_sim"] - metrics["arrival_exp"]) < 0.15, metrics
 
 
 def test_mean_p1_after_the_impact(metrics):
@@ -66,8 +71,11 @@ def test_p2_rises_with_the_experiment(metrics):
         assert abs(metrics[f"p2_{t0}_{t1}_sim"] - metrics[f"p2_{t0}_{t1}_exp"]) < 0.05, metrics
 
 
-@pytest.mark.xfail(strict=True, reason="P2 peak over-predicted: 0.41 vs 0.24 at H/dx = 40 "
-                   "(Marrone's delta-SPH also over-predicts it, 0.32)")
+@pytest.mark.xfail(
+    strict=True,
+    reason="P2 peak over-predicted: 0.41 vs 0.24 at H/dx = 40 "
+    "(Marrone's delta-SPH also over-predicts it, 0.32)",
+)
 def test_p2_peak(metrics):
     assert abs(metrics["p2_peak_sim"] - metrics["p2_peak_exp"]) < 0.1, metrics
 

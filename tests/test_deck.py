@@ -1,4 +1,5 @@
 """A short deck run: the wave hits the platform, the sensors, forces and green water respond."""
+
 from pathlib import Path
 
 import numpy as np
@@ -15,8 +16,10 @@ RHO, G = 1000.0, 9.81
 def run(tmp_path_factory):
     out = tmp_path_factory.mktemp("deck")
     assert main([str(CASE), "--out", str(out), "--quiet"]) == 0
-    return {f: load_probe_csv(out / f"probes/{f}.csv")
-            for f in ("pressure", "forces", "green_water", "regions")}
+    return {
+        f: load_probe_csv(out / f"probes/{f}.csv")
+        for f in ("pressure", "forces", "green_water", "regions")
+    }
 
 
 def test_sensors_are_dry_before_the_wave_and_loaded_by_the_impact(run):

@@ -1,4 +1,5 @@
 """The deck comparison's slam figures on a constructed record with known answers."""
+
 import importlib.util
 import json
 from pathlib import Path
@@ -9,8 +10,9 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def load_script():
-    spec = importlib.util.spec_from_file_location("deck_comparison",
-                                                  ROOT / "benchmarks" / "deck_comparison.py")
+    spec = importlib.util.spec_from_file_location(
+        "deck_comparison", ROOT / "benchmarks" / "deck_comparison.py"
+    )
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod
@@ -18,14 +20,17 @@ def load_script():
 
 def write_csv(path: Path, t, **cols) -> None:
     lines = ["time," + ",".join(cols)]
-    lines += [",".join(f"{v:.9g}" for v in (ti, *(c[k] for c in cols.values())))
-              for k, ti in enumerate(t)]
+    lines += [
+        ",".join(f"{v:.9g}" for v in (ti, *(c[k] for c in cols.values()))) for k, ti in enumerate(t)
+    ]
     path.write_text("\n".join(lines) + "\n")
 
 
 def test_slam_is_the_first_load_above_the_threshold_not_an_early_touch_or_a_spike(tmp_path):
     t = np.round(np.arange(0.0, 3.0, 0.001), 6)
-    bump = lambda t0, t1, a: np.where((t >= t0) & (t < t1), a * np.sin(np.pi * (t - t0) / (t1 - t0)), 0.0)  # noqa: E731
+    bump = lambda t0, t1, a: np.where(
+        (t >= t0) & (t < t1), a * np.sin(np.pi * (t - t0) / (t1 - t0)), 0.0
+    )  # noqa: E731
     # a 40 N/m touch at 0.5 s, the slam (lift 300 N/m from 1.0 s, then 0.4 s of -200 N/m suction)
     # and a one-sample 3 kN/m spike in the suction stage
     fy = bump(0.5, 0.8, 40.0) + bump(1.0, 1.2, 300.0) - bump(1.2, 1.6, 200.0)
@@ -37,10 +42,15 @@ def test_slam_is_the_first_load_above_the_threshold_not_an_early_touch_or_a_spik
     write_csv(probes / "pressure.csv", t, BP1=bp1)
     write_csv(probes / "gauges.csv", t, WG3=bump(0.2, 0.6, 0.15))
     write_csv(probes / "green_water.csv", t, V_G=bump(1.1, 1.5, 0.004))
-    write_csv(probes / "regions.csv", t, under_deck_particles=np.full_like(t, 30.0),
-              under_deck_surface=np.full_like(t, 2.0))
-    (tmp_path / "run.json").write_text(json.dumps({"summary": {"run_wall_s": 12.0},
-                                                   "particles": {"total": 100}}))
+    write_csv(
+        probes / "regions.csv",
+        t,
+        under_deck_particles=np.full_like(t, 30.0),
+        under_deck_surface=np.full_like(t, 2.0),
+    )
+    (tmp_path / "run.json").write_text(
+        json.dumps({"summary": {"run_wall_s": 12.0}, "particles": {"total": 100}})
+    )
     r = load_script().analyse(tmp_path, window=0.0)
     assert abs(r["impact [s]"] - (1.0 + 0.2 * np.arcsin(100.0 / 300.0) / np.pi)) < 0.002
     assert abs(r["Fy max (lift) [N/m]"] - 300.0) < 1.0
@@ -56,16 +66,24 @@ def test_slam_is_the_first_load_above_the_threshold_not_an_early_touch_or_a_spik
 def test_of_two_impacts_the_slam_is_the_one_nearest_the_focus_time(tmp_path):
     """An earlier wave of the group may load the deck above the threshold too."""
     t = np.round(np.arange(0.0, 3.0, 0.001), 6)
-    bump = lambda t0, t1, a: np.where((t >= t0) & (t < t1), a * np.sin(np.pi * (t - t0) / (t1 - t0)), 0.0)  # noqa: E731
-    fy = bump(0.5, 0.7, 200.0) - bump(0.7, 0.9, 50.0) + bump(2.0, 2.2, 300.0) - bump(2.2, 2.6, 150.0)
+    bump = lambda t0, t1, a: np.where(
+        (t >= t0) & (t < t1), a * np.sin(np.pi * (t - t0) / (t1 - t0)), 0.0
+    )  # noqa: E731
+    fy = (
+        bump(0.5, 0.7, 200.0) - bump(0.7, 0.9, 50.0) + bump(2.0, 2.2, 300.0) - bump(2.2, 2.6, 150.0)
+    )
     probes = tmp_path / "probes"
     probes.mkdir()
     write_csv(probes / "forces.csv", t, platform_Fx=bump(1.95, 2.15, 90.0), platform_Fy=fy)
     write_csv(probes / "pressure.csv", t, BP1=bump(2.0, 2.2, 1500.0) - bump(2.2, 2.6, 700.0))
     write_csv(probes / "gauges.csv", t, WG3=bump(0.2, 0.6, 0.15))
     write_csv(probes / "green_water.csv", t, V_G=np.zeros_like(t))
-    write_csv(probes / "regions.csv", t, under_deck_particles=np.full_like(t, 30.0),
-              under_deck_surface=np.full_like(t, 2.0))
+    write_csv(
+        probes / "regions.csv",
+        t,
+        under_deck_particles=np.full_like(t, 30.0),
+        under_deck_surface=np.full_like(t, 2.0),
+    )
     (tmp_path / "run.json").write_text(json.dumps({"summary": {"run_wall_s": 1.0}}))
     mod = load_script()
     first = 0.5 + 0.2 * np.arcsin(100.0 / 200.0) / np.pi
@@ -87,7 +105,8 @@ def test_cases_run_side_by_side_and_a_failure_stops_the_batch(tmp_path):
     cmds = [[sys.executable, "-c", write, str(tmp_path / f"{i}.txt")] for i in range(3)]
     dc = load_script()
     dc.run_side_by_side(cmds, jobs=2)
-    assert all((tmp_path / f"{i}.txt").read_text().startswith("--set runtime.threads=")
-               for i in range(3))  # each on its share of the cores
+    assert all(
+        (tmp_path / f"{i}.txt").read_text().startswith("--set runtime.threads=") for i in range(3)
+    )  # each on its share of the cores
     with pytest.raises(subprocess.CalledProcessError):
         dc.run_side_by_side([[sys.executable, "-c", "raise SystemExit(3)"]] + cmds[:1], jobs=2)

@@ -1,5 +1,6 @@
 """Body forces and water-region sums: constructed particle sets with known answers, and a
 submerged block in still water (buoyancy) run through the solver."""
+
 from pathlib import Path
 
 import numpy as np
@@ -13,27 +14,48 @@ RHO, G = 1000.0, 9.81
 
 
 def store(taichi_backend, fluid, ghosts, p_fluid, p_ghost, dx, bodies=None):
-    from taichi_sph.neighbours import CellGrid
-    from taichi_sph.parameters import SchemeParams
-    from taichi_sph.particles import Particles
+    from taichi_sph.scheme.neighbours import CellGrid
+    from taichi_sph.scheme.parameters import SchemeParams
+    from taichi_sph.scheme.particles import Particles
 
     pos = np.concatenate([fluid, ghosts])
     nf, n = len(fluid), len(fluid) + len(ghosts)
     ps = Particles(2, n, ti.f64)
-    ps.load({"pos": pos, "vel": np.zeros((n, 2)), "rho": np.full(n, RHO),
-             "mass": np.r_[np.full(nf, RHO * dx * dx), np.full(len(ghosts), dx * dx)],
-             "kind": np.r_[np.zeros(nf), np.ones(len(ghosts))].astype(np.int32),
-             "phase": np.zeros(n, np.int32),
-             "body": np.r_[-np.ones(nf), np.zeros(len(ghosts)) if bodies is None else bodies
-                           ].astype(np.int32),
-             "pos_init": pos, "pid": np.arange(n, dtype=np.int32)})
+    ps.load(
+        {
+            "pos": pos,
+            "vel": np.zeros((n, 2)),
+            "rho": np.full(n, RHO),
+            "mass": np.r_[np.full(nf, RHO * dx * dx), np.full(len(ghosts), dx * dx)],
+            "kind": np.r_[np.zeros(nf), np.ones(len(ghosts))].astype(np.int32),
+            "phase": np.zeros(n, np.int32),
+            "body": np.r_[-np.ones(nf), np.zeros(len(ghosts)) if bodies is None else bodies].astype(
+                np.int32
+            ),
+            "pos_init": pos,
+            "pid": np.arange(n, dtype=np.int32),
+        }
+    )
     p = np.zeros(ps.capacity)
     p[:n] = np.r_[p_fluid, p_ghost]
     ps.p.from_numpy(p)
     prm = SchemeParams(2, ti.f64)
-    prm.set(dim=2, dx=dx, h=2 * dx, gravity=[0.0, -G], delta=0.1, alpha=0.02, tic=True,
-            shift_prefactor=0.0, shift_R=0.2, shift_n=4, shift_cap=0.0, lambda_surface=0.2,
-            lambda_interior=0.75, lambda_splash=0.4)
+    prm.set(
+        dim=2,
+        dx=dx,
+        h=2 * dx,
+        gravity=[0.0, -G],
+        delta=0.1,
+        alpha=0.02,
+        tic=True,
+        shift_prefactor=0.0,
+        shift_R=0.2,
+        shift_n=4,
+        shift_cap=0.0,
+        lambda_surface=0.2,
+        lambda_interior=0.75,
+        lambda_splash=0.4,
+    )
     grid = CellGrid(ps, pos.min(0) - 0.5, pos.max(0) + 0.5, 4 * dx)
     grid.build()
     return ps, grid, prm
@@ -48,7 +70,7 @@ def lattice(x0, x1, y0, y1, dx):
 
 def test_uniform_pressure_on_a_flat_wall_gives_p_times_length(taichi_backend):
     """F = -p0 L n: sum_i sum_j V_i V_j 2 p0 grad W = 2 p0 (S(inf) - S(wall)) = -p0 per metre."""
-    from taichi_sph.probes import BodyForces
+    from taichi_sph.output.probes import BodyForces
 
     dx, p0 = 0.01, 2500.0
     fluid = lattice(-0.2, 1.2, 0.0, 0.3, dx)
@@ -58,7 +80,9 @@ def test_uniform_pressure_on_a_flat_wall_gives_p_times_length(taichi_backend):
     out = []
     for length in (1.0, 0.6):
         w = wall[wall[:, 0] < length]
-        ps, grid, prm = store(taichi_backend, fluid, w, np.full(len(fluid), p0), np.full(len(w), p0), dx)
+        ps, grid, prm = store(
+            taichi_backend, fluid, w, np.full(len(fluid), p0), np.full(len(w), p0), dx
+        )
         f = BodyForces(ps, grid, prm, [0], ["wall"])
         out.append(f.sample())
     fy = (out[0][1] - out[1][1]) / 0.4
@@ -67,7 +91,7 @@ def test_uniform_pressure_on_a_flat_wall_gives_p_times_length(taichi_backend):
 
 
 def test_water_region_sums(taichi_backend):
-    from taichi_sph.probes import RegionSums
+    from taichi_sph.output.probes import RegionSums
 
     dx = 0.02
     fluid = lattice(0.0, 1.0, 0.0, 0.5, dx)
@@ -84,8 +108,10 @@ def test_water_region_sums(taichi_backend):
 @pytest.fixture(scope="module")
 def buoyancy(tmp_path_factory):
     out = tmp_path_factory.mktemp("buoy")
-    assert main([str(Path(__file__).parent / "cases" / "buoyancy.yaml"), "--out", str(out),
-                 "--quiet"]) == 0
+    assert (
+        main([str(Path(__file__).parent / "cases" / "buoyancy.yaml"), "--out", str(out), "--quiet"])
+        == 0
+    )
     d = load_probe_csv(out / "probes/forces.csv")
     late = d["time"] > 0.3  # after the start-up acoustic transient
     return {k: v[late].mean() for k, v in d.items()}
@@ -101,4 +127,4 @@ def test_tank_carries_the_hydrostatic_pressure_integral(buoyancy):
     """Bottom: int rho g H dx = rho g H L (water plus the block's reaction); walls cancel."""
     bottom = RHO * G * 0.6 * 1.2
     assert abs(buoyancy["tank_Fy"] / -bottom - 1) < 0.02, buoyancy["tank_Fy"] / -bottom
-    assert abs(buoyancy["tank_Fx"]) < 0.01 * RHO * G * 0.6 ** 2 / 2
+    assert abs(buoyancy["tank_Fx"]) < 0.01 * RHO * G * 0.6**2 / 2

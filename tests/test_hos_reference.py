@@ -1,16 +1,16 @@
 """The fully nonlinear potential-flow reference (validation/hos.py) used to judge the focused
 group's timing: it reproduces Stokes' amplitude dispersion and linear theory, and it puts the
 full-amplitude group's WG1 crest far earlier than linear theory, as SPH does."""
+
 import math
 
 import numpy as np
 import pytest
 
-from taichi_sph import wavemaker as wm
+from conftest import CONFIGS
+from taichi_sph.flume import paddle as wm
 from validation.focused_hos import case_signal, hos_gauges, largest_crest, nearest_crest
 from validation.hos import HOS
-
-from conftest import CONFIGS
 
 
 def stokes_frequency_shift(depth: float, a: float, length: float = 2.8, g: float = 9.81):
@@ -21,10 +21,12 @@ def stokes_frequency_shift(depth: float, a: float, length: float = 2.8, g: float
     x = tank.x
     w0 = math.sqrt(g * k * math.tanh(k * depth))
     s = math.sinh(k * depth)
-    eta = a * np.cos(k * x) + a * a * k * math.cosh(k * depth) * (2 + math.cosh(2 * k * depth)) \
-        / (4 * s ** 3) * np.cos(2 * k * x)  # Stokes second order
-    phi = a * g / w0 * np.sin(k * x) + 3 / 8 * a * a * w0 * math.cosh(2 * k * depth) / s ** 4 \
-        * np.sin(2 * k * x)
+    eta = a * np.cos(k * x) + a * a * k * math.cosh(k * depth) * (2 + math.cosh(2 * k * depth)) / (
+        4 * s**3
+    ) * np.cos(2 * k * x)  # Stokes second order
+    phi = a * g / w0 * np.sin(k * x) + 3 / 8 * a * a * w0 * math.cosh(
+        2 * k * depth
+    ) / s**4 * np.sin(2 * k * x)
     period = 2 * math.pi / w0
     t, p = tank.run(eta, phi, 0.0, 20 * period, period / 200, [0.0], sample=period / 200)
     y = p[0.0] - p[0.0].mean()
@@ -37,15 +39,16 @@ def stokes_frequency_shift(depth: float, a: float, length: float = 2.8, g: float
 def test_hos_reproduces_stokes_amplitude_dispersion(depth):
     k = 2 * math.pi / 2.8
     sech = 1 / math.cosh(2 * k * depth)
-    fenton = (2 + 7 * sech ** 2) / (4 * (1 - sech) ** 2)  # Fenton (1985) C2 / C0; deep: 1/2
+    fenton = (2 + 7 * sech**2) / (4 * (1 - sech) ** 2)  # Fenton (1985) C2 / C0; deep: 1/2
     assert stokes_frequency_shift(depth, 0.05) == pytest.approx(fenton, rel=0.06)
 
 
 def linear_wg1_crest(sig, depth, g, nu=0.0):
     """(height, time) of the largest linear crest at WG1, viscous decay nu included."""
     t_rec = np.arange(0.0, 35.0, 0.01)
-    return largest_crest(t_rec, wm.linear_elevation(t_rec, sig.state(t_rec)[0], 6.894, depth, g,
-                                                    nu=nu))
+    return largest_crest(
+        t_rec, wm.linear_elevation(t_rec, sig.state(t_rec)[0], 6.894, depth, g, nu=nu)
+    )
 
 
 @pytest.fixture(scope="module")
@@ -69,7 +72,7 @@ def test_hos_order_one_is_linear_theory_of_the_paddle_record(group):
 
 def test_fully_nonlinear_wg1_crest_of_the_full_group_leads_linear_theory(group):
     """Nonlinear physics puts WG1's crest > 0.1 s before linear theory, inviscid (0.13 s) and
-    with SPH's artificial viscosity at H/dx = 25 (0.10 s; SPH there: 0.105-0.110 s), so issue 3's
+    with SPH's artificial viscosity at H/dx = 25 (0.10 s; SPH there: 0.105-0.110 s), so the flume's
     0.05 s criterion cannot be met at this amplitude by a correct flume."""
     a, t = wg1_crest(group, 4)
     lead = group[3][1] - t

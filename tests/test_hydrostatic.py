@@ -1,4 +1,5 @@
 """Hydrostatic tank (configs/hydrostatic.yaml): p = rho0 g (H - y) after t sqrt(g/H) >= 20."""
+
 import math
 
 import meshio

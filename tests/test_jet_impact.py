@@ -1,5 +1,6 @@
 """A water jet meeting a wall head-on: the wall pressure and force against free-streamline
 theory (configs/jet_impact.yaml, 10 particles across the half jet)."""
+
 import numpy as np
 import pytest
 

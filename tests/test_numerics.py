@@ -4,13 +4,13 @@ import numpy as np
 import pytest
 import taichi as ti
 
-from taichi_sph import eos
-from taichi_sph import kernel as K
+from taichi_sph.scheme import eos
+from taichi_sph.scheme import kernel as K
 
 
 def test_wendland_is_normalised_and_gradient_matches_derivative():
     h, dx = 0.02, 0.01
-    g = (np.arange(-10, 11) * dx)
+    g = np.arange(-10, 11) * dx
     X, Y = np.meshgrid(g, g)
     r = np.hypot(X, Y)
     assert abs(K.w_numpy(r, h, 2).sum() * dx * dx - 1.0) < 2e-3  # lattice sum, h = 2 dx
@@ -18,7 +18,7 @@ def test_wendland_is_normalised_and_gradient_matches_derivative():
     rs = np.linspace(0.1 * h, 1.9 * h, 7)
     dW = (K.w_numpy(rs + 1e-7, h, 2) - K.w_numpy(rs - 1e-7, h, 2)) / 2e-7
     a_d = K.normalisation(2, h)
-    F = 5 * a_d * (1 - rs / (2 * h)) ** 3 / h ** 2
+    F = 5 * a_d * (1 - rs / (2 * h)) ** 3 / h**2
     np.testing.assert_allclose(F, -dW / rs, rtol=1e-6)
 
 
@@ -31,7 +31,7 @@ def test_tait_eos_round_trip():
 
 @pytest.fixture()
 def small_store(taichi_backend):
-    from taichi_sph.particles import Particles
+    from taichi_sph.scheme.particles import Particles
 
     return Particles(2, 600, ti.f64)
 
@@ -39,32 +39,41 @@ def small_store(taichi_backend):
 @pytest.mark.parametrize("dim, reach", [(2, 1), (2, 2), (2, 3), (3, 2)])
 def test_cell_grid_finds_exactly_the_brute_force_pairs(taichi_backend, dim, reach):
     """Cells 2h / reach wide (the solver uses reach 2) see every pair within 2h, and no other."""
-    from taichi_sph.neighbours import CellGrid
-    from taichi_sph.particles import Particles
+    from taichi_sph.scheme.neighbours import CellGrid
+    from taichi_sph.scheme.particles import Particles
 
     rng = np.random.default_rng(1)
     n, h = 500, 0.05 if dim == 2 else 0.1
     pos = rng.uniform(0, 1, (n, dim))
     ps = Particles(dim, 600, ti.f64)
-    ps.load({"pos": pos, "vel": np.zeros((n, dim)), "rho": np.ones(n), "mass": np.ones(n),
-             "kind": np.zeros(n, np.int32), "phase": np.zeros(n, np.int32),
-             "body": -np.ones(n, np.int32), "pos_init": pos, "pid": np.arange(n, dtype=np.int32)})
+    ps.load(
+        {
+            "pos": pos,
+            "vel": np.zeros((n, dim)),
+            "rho": np.ones(n),
+            "mass": np.ones(n),
+            "kind": np.zeros(n, np.int32),
+            "phase": np.zeros(n, np.int32),
+            "body": -np.ones(n, np.int32),
+            "pos_init": pos,
+            "pid": np.arange(n, dtype=np.int32),
+        }
+    )
     grid = CellGrid(ps, [0] * dim, [1] * dim, 2 * h, reach)
     counts = ti.field(ti.i32, ps.capacity)
+
+    Count = ti.types.struct(m=ti.i32)
+
+    @ti.func
+    def count_pair(j, r_ji, d2, acc: ti.template()):
+        acc.m += 1
 
     @ti.kernel
     def count():
         for i in range(ps.n[None]):
-            c = grid.cell_coords(ps.pos[i])
-            m = 0
-            for ro in range(grid.n_outer):
-                for ri in ti.static(range(grid.n_inner)):
-                    lo, hi = grid.row_span(c, ro, ri)
-                    for k in range(lo, hi):
-                        j = grid.ids[k]
-                        if j != i and (ps.pos[j] - ps.pos[i]).norm() < 2 * h:
-                            m += 1
-            counts[i] = m
+            acc = Count(m=0)
+            grid.for_each_neighbour(i, ps.pos[i], 4 * h * h, count_pair, acc)
+            counts[i] = acc.m
 
     assert grid.build() == -1
     grid.reorder()
@@ -72,7 +81,7 @@ def test_cell_grid_finds_exactly_the_brute_force_pairs(taichi_backend, dim, reac
     got = counts.to_numpy()[:n]
     p = ps.pos.to_numpy()[:n]
     d = np.linalg.norm(p[:, None] - p[None], axis=2)
-    want = ((d < 2 * h).sum(1) - 1)
+    want = (d < 2 * h).sum(1) - 1
     np.testing.assert_array_equal(got, want)
     # reordering permutes, never loses or duplicates, particles
     assert sorted(ps.pid.to_numpy()[:n].tolist()) == list(range(n))
@@ -80,15 +89,25 @@ def test_cell_grid_finds_exactly_the_brute_force_pairs(taichi_backend, dim, reac
 
 
 def test_float64_positions_keep_small_displacements_far_from_the_origin(small_store):
-    """NUMERICS 7: at x = 20 m an f32 position cannot hold one RK stage's displacement."""
-    from taichi_sph.integrator import RK4
+    """numerics §7: at x = 20 m an f32 position cannot hold one RK stage's displacement."""
+    from taichi_sph.scheme.integrator import RK4
 
     ps = small_store
     n = 1
     x0 = np.array([[20.0, 1.0]])
-    ps.load({"pos": x0, "vel": np.array([[1e-3, 0.0]]), "rho": np.ones(n), "mass": np.ones(n),
-             "kind": np.zeros(n, np.int32), "phase": np.zeros(n, np.int32),
-             "body": -np.ones(n, np.int32), "pos_init": x0, "pid": np.zeros(n, np.int32)})
+    ps.load(
+        {
+            "pos": x0,
+            "vel": np.array([[1e-3, 0.0]]),
+            "rho": np.ones(n),
+            "mass": np.ones(n),
+            "kind": np.zeros(n, np.int32),
+            "phase": np.zeros(n, np.int32),
+            "body": -np.ones(n, np.int32),
+            "pos_init": x0,
+            "pid": np.zeros(n, np.int32),
+        }
+    )
     rk = RK4(ps)
     dt, steps = 1e-4, 200
     for _ in range(steps):
@@ -104,17 +123,30 @@ def test_float64_positions_keep_small_displacements_far_from_the_origin(small_st
 
 
 def test_damping_region_ramps_alpha_and_delta_and_leaves_the_rest_alone(taichi_backend):
-    """NUMERICS 6: alpha rises from the scheme's 0.02 to 0.6 over the ramp, smoothly; delta too
+    """numerics §6: alpha rises from the scheme's 0.02 to 0.6 over the ramp, smoothly; delta too
     when the region sets it; outside the region both are the scheme's."""
-    from taichi_sph.damping import DampingRegions
+    from taichi_sph.flume.damping import DampingRegions
 
-    regions = [{"box": [10.0, -1.0, 16.0, 2.0], "alpha": 0.6, "delta": None, "ramp": "+x",
-                "ramp_length": 2.0},
-               {"box": [0.0, 0.0, 1.0, 0.1], "alpha": 0.3, "delta": 0.5, "ramp": "none",
-                "ramp_length": 0.0}]
-    damp = DampingRegions(2, ti.f64, regions, 0.02, 0.1, 0.02, 22.1)
-    xs = np.array([[5.0, 0.5], [10.0, 0.5], [11.0, 0.5], [12.0, 0.5], [15.0, 0.5], [0.5, 0.05],
-                   [0.5, 0.2]])
+    regions = [
+        {
+            "box": [10.0, -1.0, 16.0, 2.0],
+            "alpha": 0.6,
+            "delta": None,
+            "ramp": "+x",
+            "ramp_length": 2.0,
+        },
+        {
+            "box": [0.0, 0.0, 1.0, 0.1],
+            "alpha": 0.3,
+            "delta": 0.5,
+            "ramp": "none",
+            "ramp_length": 0.0,
+        },
+    ]
+    damp = DampingRegions(2, ti.f64, regions, 0.02, 0.1)
+    xs = np.array(
+        [[5.0, 0.5], [10.0, 0.5], [11.0, 0.5], [12.0, 0.5], [15.0, 0.5], [0.5, 0.05], [0.5, 0.2]]
+    )
     pts = ti.Vector.field(2, ti.f64, len(xs))
     out = ti.Vector.field(2, ti.f64, len(xs))
     pts.from_numpy(xs)
@@ -130,13 +162,12 @@ def test_damping_region_ramps_alpha_and_delta_and_leaves_the_rest_alone(taichi_b
     a, d = out.to_numpy().T
     np.testing.assert_allclose(a, [0.02, 0.02, 0.02 + 0.5 * 0.58, 0.6, 0.6, 0.3, 0.02], atol=1e-12)
     np.testing.assert_allclose(d, [0.1, 0.1, 0.1, 0.1, 0.1, 0.5, 0.1], atol=1e-12)
-    assert damp.alpha_max == 0.6
 
 
 def test_absorber_given_as_a_viscosity_keeps_nu_at_every_resolution():
     """nu = alpha h c0 / (2 (d + 2)): a region with `nu` gets the alpha that gives it, so halving
     h doubles alpha, while a region with `alpha` keeps it (and its nu halves)."""
-    from taichi_sph.damping import region_alpha
+    from taichi_sph.flume.damping import region_alpha
 
     by_nu = {"alpha": 0.6, "nu": 0.05}
     by_alpha = {"alpha": 0.6, "nu": None}

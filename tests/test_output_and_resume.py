@@ -1,4 +1,5 @@
 """Run directory contents, failure reporting, and bit-identical resume after a kill."""
+
 import json
 import os
 import shutil
@@ -13,10 +14,18 @@ import numpy as np
 import pytest
 
 from conftest import CONFIGS, suite_arch
+from validation.references import load_probe_csv
 
 CASE = str(CONFIGS / "hydrostatic.yaml")
-SETS = ["--resolution", "10", "--set", "output.checkpoint_interval=0.1", "--set",
-        "output.snapshot_interval=0.25", "--quiet"]
+SETS = [
+    "--resolution",
+    "10",
+    "--set",
+    "output.checkpoint_interval=0.1",
+    "--set",
+    "output.snapshot_interval=0.25",
+    "--quiet",
+]
 
 
 def simulate(out, *extra, wait=True):
@@ -42,8 +51,14 @@ def test_run_directory_layout(full_run):
     for key in ("dx", "c0", "particles", "versions", "config"):
         assert key in info
     assert info["summary"]["steps"] > 0 and info["summary"]["wall_s"] > 0
-    header = (full_run / "probes/pressure.csv").read_text().splitlines()[0]
-    assert header == "time,bottom,mid"
+    units, header = (full_run / "probes/pressure.csv").read_text().splitlines()[:2]
+    assert units == "# units: s, Pa, Pa" and header == "time,bottom,mid"
+    assert info["probe_units"]["pressure"] == {"time": "s", "bottom": "Pa", "mid": "Pa"}
+    assert info["probe_units"]["diagnostics"]["kinetic_energy"] == "J/m"
+    # the public reader gives the same units
+    from taichi_sph.output.rundir import RunDir
+
+    assert RunDir(full_run).probes("pressure").units["bottom"] == "Pa"
     pvd = ET.parse(full_run / "snapshots.pvd").getroot()
     files = [d.get("file") for d in pvd.iter("DataSet")]
     assert len(files) >= 4
@@ -99,8 +114,7 @@ def test_resumed_run_adds_up_the_wall_time_of_its_parts(full_run, tmp_path):
     assert s["run_steps"] == first["run_steps"] + s["steps"]
 
 
-def test_a_run_made_before_a_key_existed_resumes_when_the_key_keeps_its_default(full_run,
-                                                                              tmp_path):
+def test_a_run_made_before_a_key_existed_resumes_when_the_key_keeps_its_default(full_run, tmp_path):
     run = tmp_path / "run"
     shutil.copytree(full_run, run)
     info = json.loads((run / "run.json").read_text())
@@ -113,8 +127,15 @@ def test_a_run_made_before_a_key_existed_resumes_when_the_key_keeps_its_default(
 
 
 def test_particles_leaving_the_domain_stop_the_run_with_a_message(tmp_path):
-    res = simulate(tmp_path, "--end-time", "2", "--set",
-                   "runtime.domain=[-0.5, -0.5, 1.5, 0.9]", "--set", "physics.gravity=[0, 30]")
+    res = simulate(
+        tmp_path,
+        "--end-time",
+        "2",
+        "--set",
+        "runtime.domain=[-0.5, -0.5, 1.5, 0.9]",
+        "--set",
+        "physics.gravity=[0, 30]",
+    )
     assert res.returncode == 3
     assert "left the domain" in res.stderr and "t = " in res.stderr and "particle" in res.stderr
     assert "Traceback" not in res.stderr
@@ -127,27 +148,34 @@ def test_escaped_particles_can_be_removed_and_accounted_for_instead(tmp_path):
     """runtime.escaped = remove: the same flight out of the domain runs on; every removed
     particle is counted, the volume left plus the volume removed is the initial volume, and
     the snapshots hold only the particles still in the flow."""
-    res = simulate(tmp_path, "--end-time", "1.2", "--set",
-                   "runtime.domain=[-0.5, -0.5, 1.5, 0.9]", "--set", "physics.gravity=[0, 30]",
-                   "--set", "runtime.escaped=remove")
+    res = simulate(
+        tmp_path,
+        "--end-time",
+        "1.2",
+        "--set",
+        "runtime.domain=[-0.5, -0.5, 1.5, 0.9]",
+        "--set",
+        "physics.gravity=[0, 30]",
+        "--set",
+        "runtime.escaped=remove",
+    )
     assert res.returncode == 0, res.stderr
     assert "were removed" in res.stderr and "Traceback" not in res.stderr
     info = json.loads((tmp_path / "run.json").read_text())
     n_fluid, dx = info["particles"]["fluid"], info["dx"]
-    diag = np.genfromtxt(tmp_path / "probes/diagnostics.csv", delimiter=",", names=True)
+    diag = load_probe_csv(tmp_path / "probes/diagnostics.csv")
     gone = diag["escaped"]
     assert gone[0] == 0 and np.all(np.diff(gone) >= 0) and 0 < gone[-1] < n_fluid
     assert info["summary"]["escaped"] == gone[-1]
     # (the column, flung up at 3 g, breathes by up to 3 % in density)
-    np.testing.assert_allclose(diag["volume"] + gone * dx ** 2, n_fluid * dx ** 2, rtol=0.03)
+    np.testing.assert_allclose(diag["volume"] + gone * dx**2, n_fluid * dx**2, rtol=0.03)
     last = meshio.read(sorted((tmp_path / "snapshots").glob("*.vtu"))[-1])
     kind = last.point_data["kind"]
     assert np.count_nonzero(kind == 0) == n_fluid - gone[-1] and set(np.unique(kind)) <= {0, 1}
     assert last.points[:, 1].max() < 0.9
 
 
-def test_branch_from_a_checkpoint_continues_bit_identically_or_with_new_scheme(full_run,
-                                                                              tmp_path):
+def test_branch_from_a_checkpoint_continues_bit_identically_or_with_new_scheme(full_run, tmp_path):
     parent, same, other = tmp_path / "parent", tmp_path / "same", tmp_path / "other"
     assert simulate(parent, "--end-time", "0.4").returncode == 0
     t_branch = json.loads((parent / "checkpoints/latest.json").read_text())["t"]
@@ -155,21 +183,26 @@ def test_branch_from_a_checkpoint_continues_bit_identically_or_with_new_scheme(f
     # unchanged settings: the branch is the uninterrupted run
     res = simulate(same, "--end-time", "0.8", "--branch-from", str(parent))
     assert res.returncode == 0, res.stderr
-    assert (same / "probes/pressure.csv").read_text() == (full_run / "probes/pressure.csv").read_text()
+    assert (same / "probes/pressure.csv").read_text() == (
+        full_run / "probes/pressure.csv"
+    ).read_text()
     # a scheme change takes effect from the branch time on and is recorded
-    res = simulate(other, "--end-time", "0.8", "--branch-from", str(parent),
-                   "--set", "scheme.delta=0.2")
+    res = simulate(
+        other, "--end-time", "0.8", "--branch-from", str(parent), "--set", "scheme.delta=0.2"
+    )
     assert res.returncode == 0, res.stderr
     info = json.loads((other / "run.json").read_text())
     assert info["branched_from"]["changed"] == {"scheme.delta": [0.1, 0.2]}
     assert info["branched_from"]["t"] == t_branch
     a = (full_run / "probes/pressure.csv").read_text().splitlines()
     b = (other / "probes/pressure.csv").read_text().splitlines()
-    n_before = sum(1 for ln in a[1:] if float(ln.split(",")[0]) <= t_branch)
-    assert a[: n_before + 1] == b[: n_before + 1] and a[-1] != b[-1]
+    n_head = 2  # the units line and the header
+    n_before = sum(1 for ln in a[n_head:] if float(ln.split(",")[0]) <= t_branch)
+    assert a[: n_before + n_head] == b[: n_before + n_head] and a[-1] != b[-1]
     # the particles themselves may not change
-    res = simulate(tmp_path / "bad", "--end-time", "0.8", "--branch-from", str(parent),
-                   "--resolution", "12")
+    res = simulate(
+        tmp_path / "bad", "--end-time", "0.8", "--branch-from", str(parent), "--resolution", "12"
+    )
     assert res.returncode == 2 and "resolution" in res.stderr and "Traceback" not in res.stderr
 
 
@@ -182,4 +215,5 @@ def test_a_finished_run_resumes_from_its_end_to_a_later_end_time(full_run, tmp_p
     info = json.loads((tmp_path / "run.json").read_text())
     assert info["resumed_from"]["t"] >= 0.45
     assert (full_run / "probes/pressure.csv").read_text() == (
-        tmp_path / "probes/pressure.csv").read_text()
+        tmp_path / "probes/pressure.csv"
+    ).read_text()

@@ -5,6 +5,7 @@ until the wave reaches it the deck run and its flume-only precursor compute the 
 deck run started from the precursor's snapshot must continue the precursor's water to round-off
 (only the particle order differs), with the deck's ghosts present and its probes from there on.
 """
+
 import json
 from pathlib import Path
 
@@ -24,8 +25,7 @@ def flume_only(tmp: Path) -> Path:
     cfg["case"]["name"] = "deck_short_flume"
     cfg["walls"] = [w for w in cfg["walls"] if w["name"] != "platform"]
     cfg["probes"] = {}
-    cfg["output"] = {"snapshot_interval": 0.25, "probe_interval": 0.005,
-                     "checkpoint_interval": 0.0}
+    cfg["output"] = {"snapshot_interval": 0.25, "probe_interval": 0.005, "checkpoint_interval": 0.0}
     path = tmp / "flume.yaml"
     path.write_text(yaml.safe_dump(cfg))
     return path
@@ -38,8 +38,10 @@ def fluid_by_id(run: Path, which: int = -1) -> tuple[float, dict]:
     m = meshio.read(run / ds.get("file"))
     f = m.point_data["kind"] == 0
     order = np.argsort(m.point_data["id"][f])
-    return float(ds.get("timestep")), {"pos": m.points[f][order, :2],
-                                       "vel": m.point_data["velocity"][f][order, :2]}
+    return float(ds.get("timestep")), {
+        "pos": m.points[f][order, :2],
+        "vel": m.point_data["velocity"][f][order, :2],
+    }
 
 
 @pytest.fixture(scope="module")
@@ -49,9 +51,25 @@ def runs(tmp_path_factory):
     pre = tmp / "flume"
     assert main([str(flume), "--out", str(pre), "--end-time", "0.7", "--quiet"]) == 0
     deck = tmp / "deck"
-    assert main([str(DECK), "--out", str(deck), "--end-time", "0.7", "--quiet",
-                 "--set", "output.snapshot_interval=0.1",
-                 "--start-from", str(pre), "--start-at", "0.45"]) == 0
+    assert (
+        main(
+            [
+                str(DECK),
+                "--out",
+                str(deck),
+                "--end-time",
+                "0.7",
+                "--quiet",
+                "--set",
+                "output.snapshot_interval=0.1",
+                "--start-from",
+                str(pre),
+                "--start-at",
+                "0.45",
+            ]
+        )
+        == 0
+    )
     return {"tmp": tmp, "flume": flume, "pre": pre, "deck": deck}
 
 
@@ -66,16 +84,30 @@ def test_deck_run_continues_the_precursor_water(runs):
     np.testing.assert_allclose(b["pos"], a["pos"], rtol=0, atol=1e-9)
     np.testing.assert_allclose(b["vel"], a["vel"], rtol=0, atol=1e-7)
     # the deck's own records begin at the start time, and its platform is there
-    forces = (runs["deck"] / "probes/forces.csv").read_text().splitlines()
+    forces = (runs["deck"] / "probes/forces.csv").read_text().splitlines()[1:]  # past the units
     assert forces[0].startswith("time,platform_Fx")
     assert float(forces[1].split(",")[0]) == pytest.approx(start["t"], abs=1e-12)
-    assert info["particles"]["ghost"] > json.loads(
-        (runs["pre"] / "run.json").read_text())["particles"]["ghost"]
+    assert (
+        info["particles"]["ghost"]
+        > json.loads((runs["pre"] / "run.json").read_text())["particles"]["ghost"]
+    )
 
 
 def test_a_precursor_with_other_water_is_refused(runs, capsys):
-    rc = main([str(DECK), "--out", str(runs["tmp"] / "bad"), "--quiet", "--resolution", "12",
-               "--start-from", str(runs["pre"]), "--start-at", "0.5"])
+    rc = main(
+        [
+            str(DECK),
+            "--out",
+            str(runs["tmp"] / "bad"),
+            "--quiet",
+            "--resolution",
+            "12",
+            "--start-from",
+            str(runs["pre"]),
+            "--start-at",
+            "0.5",
+        ]
+    )
     assert rc == 2
     err = capsys.readouterr().err
     assert "--start-from" in err and "resolution" in err and "Traceback" not in err
@@ -93,13 +125,27 @@ def test_a_new_wall_in_the_water_at_the_start_time_is_refused(runs, capsys):
     # a ghost column through xp, the lowest ghost row 0.2 dx below the particle
     lo_x, lo_y = xp - 5.5 * dx, yp - 0.7 * dx
     cfg = yaml.safe_load(DECK.read_text())
-    cfg["walls"].append({"name": "block", "type": "rectangle",
-                         "box": [float(lo_x), float(lo_y), float(lo_x + 11 * dx),
-                                 float(lo_y + 6 * dx)]})
+    cfg["walls"].append(
+        {
+            "name": "block",
+            "type": "rectangle",
+            "box": [float(lo_x), float(lo_y), float(lo_x + 11 * dx), float(lo_y + 6 * dx)],
+        }
+    )
     case = runs["tmp"] / "blocked.yaml"
     case.write_text(yaml.safe_dump(cfg))
-    rc = main([str(case), "--out", str(runs["tmp"] / "blocked"), "--quiet",
-               "--start-from", str(runs["pre"]), "--start-at", str(t)])
+    rc = main(
+        [
+            str(case),
+            "--out",
+            str(runs["tmp"] / "blocked"),
+            "--quiet",
+            "--start-from",
+            str(runs["pre"]),
+            "--start-at",
+            str(t),
+        ]
+    )
     assert rc == 2
     err = capsys.readouterr().err
     assert "lie within dx/2 of this case's walls" in err and "start earlier" in err

@@ -1,4 +1,5 @@
 """Rotating square patch (L = 1, omega = 1, no gravity): tensile instability control."""
+
 import numpy as np
 import pytest
 

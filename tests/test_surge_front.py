@@ -1,4 +1,5 @@
 """Square column collapse: surge front x/a against Martin & Moyce (1952), H/dx = 40."""
+
 import pytest
 
 from conftest import run_case
@@ -25,11 +26,14 @@ def test_front_speed_between_the_experiment_and_ritter(front):
     assert front["speed_exp"] < front["speed_sim"] < 2.0, front
 
 
-@pytest.mark.xfail(strict=True, reason="front 9-12 % ahead of Martin & Moyce for T in [1, 2.5] "
-                   "(12.4 / 16.2 / 17.2 % at H/dx = 40 / 80 / 120: the converged front is "
-                   "faster still); a "
-                   "run of the n^2 = 2 column (H = 2a, H/dx = 40) is likewise ~10 % ahead of both "
-                   "Martin & Moyce's and Koshizuka & Oka's measurements: the inviscid, free-slip "
-                   "model with an instantaneous gate outruns the experiments")
+@pytest.mark.xfail(
+    strict=True,
+    reason="front 9-12 % ahead of Martin & Moyce for T in [1, 2.5] "
+    "(12.4 / 16.2 / 17.2 % at H/dx = 40 / 80 / 120: the converged front is "
+    "faster still); a "
+    "run of the n^2 = 2 column (H = 2a, H/dx = 40) is likewise ~10 % ahead of both "
+    "Martin & Moyce's and Koshizuka & Oka's measurements: the inviscid, free-slip "
+    "model with an instantaneous gate outruns the experiments",
+)
 def test_front_within_10_percent(front):
     assert front["max_rel_error"] < 0.10, front

@@ -5,14 +5,15 @@ tolerance (3 % of rho g H below the top three layers) is looser than the 2D test
 H/dx = 20: at H/dx = 10 the 3D column reads 1.6 % high on average (2D at H/dx = 10: 0.4 %), see
 README "3D". The square column of configs/dambreak_square.yaml, extruded into a free-slip channel
 (tests/cases/dambreak_square_3d.yaml), must collapse as the 2D column does."""
+
 import math
 
 import numpy as np
 import pytest
 
 from conftest import ROOT, run_case
+from taichi_sph.output.rundir import RunDir
 from validation.references import load_probe_csv, surge_front_error
-from viewer.rundir import RunDir
 
 H, RHO, G, DX = 0.2, 1000.0, 9.81, 0.02
 
@@ -49,7 +50,7 @@ def test_water_stays_in_the_tank_and_conserves_volume(run):
     assert abs(d["mean_density"][-1] / d["mean_density"][0] - 1.0) < 1e-3
     assert abs(d["volume"][-1] / d["volume"][0] - 1.0) < 1e-3
     # still water: the momentum along each of the three axes stays at rounding level
-    m_total = RHO * H ** 3
+    m_total = RHO * H**3
     for c in "xyz":
         assert np.abs(d[f"momentum_{c}"]).max() < 1e-3 * m_total * math.sqrt(G * H)
 
@@ -92,11 +93,16 @@ def square(tmp_path_factory):
     from taichi_sph.simulate import main
 
     out3 = tmp_path_factory.mktemp("square3d")
-    assert main([str(ROOT / "tests/cases/dambreak_square_3d.yaml"), "--out", str(out3),
-                 "--quiet"]) == 0
-    out2 = run_case("dambreak_square", tmp_path_factory.mktemp("square2d"),
-                    "probes.front.0.min_neighbours=0", args=["--resolution", "20",
-                                                             "--end-time", "0.515"])
+    assert (
+        main([str(ROOT / "tests/cases/dambreak_square_3d.yaml"), "--out", str(out3), "--quiet"])
+        == 0
+    )
+    out2 = run_case(
+        "dambreak_square",
+        tmp_path_factory.mktemp("square2d"),
+        "probes.front.0.min_neighbours=0",
+        args=["--resolution", "20", "--end-time", "0.515"],
+    )
     return out3, out2
 
 

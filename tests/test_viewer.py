@@ -1,4 +1,5 @@
 """Viewer (offscreen): frames show the data, animations read back, probe plots with references."""
+
 import json
 import subprocess
 import sys
@@ -6,8 +7,8 @@ import sys
 import numpy as np
 import pytest
 
-from taichi_sph.output import ProbeCSV, write_pvd, write_vtu
 from conftest import ROOT
+from taichi_sph.output.writers import ProbeCSV, write_pvd, write_vtu
 
 H, DX = 0.5, 0.02
 
@@ -25,26 +26,53 @@ def hydrostatic_run(tmp_path, frames=3):
     (tmp_path / "snapshots").mkdir()
     entries = []
     for k in range(frames):
-        fields = {"pos": pos, "vel": np.zeros((n, 2)), "p": p, "rho": np.full(n, 1000.0),
-                  "phase": np.zeros(n, int), "kind": np.r_[np.zeros(nf), np.ones(len(wall))],
-                  "fs": np.zeros(n, int), "pid": np.arange(n)}
+        fields = {
+            "pos": pos,
+            "vel": np.zeros((n, 2)),
+            "p": p,
+            "rho": np.full(n, 1000.0),
+            "phase": np.zeros(n, int),
+            "kind": np.r_[np.zeros(nf), np.ones(len(wall))],
+            "fs": np.zeros(n, int),
+            "pid": np.arange(n),
+        }
         write_vtu(tmp_path / "snapshots" / f"snap_{k:05d}.vtu", fields, 2)
         entries.append((0.1 * k, f"snapshots/snap_{k:05d}.vtu"))
     write_pvd(tmp_path / "snapshots.pvd", entries)
-    (tmp_path / "run.json").write_text(json.dumps({"dx": DX, "config": {"case": {"name": "hydro"}}}))
+    (tmp_path / "run.json").write_text(
+        json.dumps({"dx": DX, "config": {"case": {"name": "hydro"}}})
+    )
     return tmp_path
 
 
-@pytest.mark.parametrize("backend, view", [("matplotlib", "contour"), ("matplotlib", "particles"),
-                                           ("auto", "particles")])
+@pytest.mark.parametrize(
+    "backend, view", [("matplotlib", "contour"), ("matplotlib", "particles"), ("auto", "particles")]
+)
 def test_frame_shows_the_pressure_gradient(tmp_path, backend, view):
     import imageio.v2 as imageio
+
     from viewer.render import main
 
     run = hydrostatic_run(tmp_path, frames=1)
     out = tmp_path / "frames"
-    assert main([str(run), "--size", "640x400", "--window", "0,1,-0.1,0.6", "--view", view,
-                 "--backend", backend, "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                str(run),
+                "--size",
+                "640x400",
+                "--window",
+                "0,1,-0.1,0.6",
+                "--view",
+                view,
+                "--backend",
+                backend,
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     files = sorted(out.glob("*.png"))
     assert len(files) == 1
     img = imageio.imread(files[0])[:, :, :3].astype(float)
@@ -55,8 +83,8 @@ def test_frame_shows_the_pressure_gradient(tmp_path, backend, view):
     coloured = (band.max(axis=2) - band.min(axis=2)) > 60  # saturated: not white, grey or black
     rows = np.nonzero(coloured.mean(axis=1) > 0.8)[0]
     assert len(rows) > 50, "no coloured water in the image"
-    col = band[rows[0]:rows[-1] + 1].mean(axis=1)
-    top, bottom = col[: len(col) // 5].mean(axis=0), col[-len(col) // 5:].mean(axis=0)
+    col = band[rows[0] : rows[-1] + 1].mean(axis=1)
+    top, bottom = col[: len(col) // 5].mean(axis=0), col[-len(col) // 5 :].mean(axis=0)
     assert top[2] > top[0] + 50, f"top not blue: {top}"
     assert bottom[0] > bottom[2] + 50, f"bottom not red: {bottom}"
 
@@ -65,33 +93,82 @@ def test_fixed_range_and_clear_errors(tmp_path):
     from viewer.render import main
 
     run = hydrostatic_run(tmp_path, frames=1)
-    assert main([str(run), "--range=-1000,auto", "--size", "320x200", "--backend",
-                 "matplotlib", "--out", str(tmp_path / "f")]) == 0
-    r = subprocess.run([sys.executable, "-m", "viewer.render", str(tmp_path / "nothing")],
-                       cwd=ROOT, capture_output=True, text=True)
+    assert (
+        main(
+            [
+                str(run),
+                "--range=-1000,auto",
+                "--size",
+                "320x200",
+                "--backend",
+                "matplotlib",
+                "--out",
+                str(tmp_path / "f"),
+            ]
+        )
+        == 0
+    )
+    r = subprocess.run(
+        [sys.executable, "-m", "viewer.render", str(tmp_path / "nothing")],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 2 and "no such run directory" in r.stderr and "Traceback" not in r.stderr
     empty = tmp_path / "empty"
     empty.mkdir()
-    r = subprocess.run([sys.executable, "-m", "viewer.render", str(empty)], cwd=ROOT,
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [sys.executable, "-m", "viewer.render", str(empty)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 2 and "no snapshots" in r.stderr
     (run / "snapshots" / "snap_00000.vtu").write_text("<VTKFile garbage")
-    r = subprocess.run([sys.executable, "-m", "viewer.render", str(run)], cwd=ROOT,
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [sys.executable, "-m", "viewer.render", str(run)], cwd=ROOT, capture_output=True, text=True
+    )
     assert r.returncode == 2 and "cannot read snapshot" in r.stderr and "Traceback" not in r.stderr
-    r = subprocess.run([sys.executable, "-m", "viewer.render", str(hydrostatic_run(tmp_path / "x"
-                        if (tmp_path / "x").mkdir() is None else tmp_path, 1)), "--field", "salt"],
-                       cwd=ROOT, capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "viewer.render",
+            str(
+                hydrostatic_run(tmp_path / "x" if (tmp_path / "x").mkdir() is None else tmp_path, 1)
+            ),
+            "--field",
+            "salt",
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 2 and "--field 'salt'" in r.stderr
 
 
 def test_animation_of_three_frames_reads_back(tmp_path):
     import imageio.v3 as iio
+
     from viewer.animate import main
 
     run = hydrostatic_run(tmp_path, frames=3)
-    assert main([str(run), "--size", "320x240", "--backend", "matplotlib", "--format", "both",
-                 "--fps", "5"]) == 0
+    assert (
+        main(
+            [
+                str(run),
+                "--size",
+                "320x240",
+                "--backend",
+                "matplotlib",
+                "--format",
+                "both",
+                "--fps",
+                "5",
+            ]
+        )
+        == 0
+    )
     frames = iio.imread(run / "pressure_contour.mp4")
     assert frames.shape[0] == 3 and frames.shape[1:3] == (240, 320)
     assert iio.imread(run / "pressure_contour.gif").shape[0] == 3
@@ -107,14 +184,42 @@ def test_probe_plot_with_reference_overlay(tmp_path):
         csv.write(t, [1000 * 9.81 * 0.6 * 0.5 * (t > 0.6), 0.0])
     csv.close()
     out = tmp_path / "plots"
-    assert main([str(run), "--family", "pressure", "--nondim", "0.6", "--reference",
-                 str(ROOT / "validation/data/buchner2002_P1.csv"), "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                str(run),
+                "--family",
+                "pressure",
+                "--nondim",
+                "0.6",
+                "--reference",
+                str(ROOT / "validation/data/buchner2002_P1.csv"),
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     assert (out / "pressure.png").stat().st_size > 10_000
 
 
 def test_live_view_without_a_display_says_so_once_and_the_run_completes(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "taichi_sph.simulate", "configs/hydrostatic.yaml",
-                        "--out", str(tmp_path / "run"), "--end-time", "0.02", "--live", "--quiet"],
-                       cwd=ROOT, capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "taichi_sph.simulate",
+            "configs/hydrostatic.yaml",
+            "--out",
+            str(tmp_path / "run"),
+            "--end-time",
+            "0.02",
+            "--live",
+            "--quiet",
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
     assert (r.stdout + r.stderr).count("live view unavailable") <= 1

@@ -1,11 +1,13 @@
-"""SPH wave flume: a piston stroke from linear theory makes the wave height linear theory predicts."""
+"""SPH wave flume: a piston stroke from linear theory makes the wave height linear theory
+predicts (numerics §9)."""
+
 import math
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from taichi_sph import wavemaker as wm
+from taichi_sph.flume import paddle as wm
 from taichi_sph.simulate import main
 from validation.references import load_probe_csv
 
@@ -52,7 +54,9 @@ def test_paddle_is_logged_and_no_fluid_gets_behind_it(run):
     sig = wm.RegularSignal(H, T, DEPTH, ramp=1.2)
     assert np.abs(p["piston_x"] - sig.state(p["time"])[0]).max() < 1e-12
     import json
+
     import meshio
+
     last = sorted((run / "snapshots").glob("*.vtu"))[-1]
     m = meshio.read(last)
     fluid = m.point_data["kind"] == 0

@@ -1,4 +1,5 @@
 """Paddle motions (taichi_sph.wavemaker): linear theory, CSV records, the focused-wave tuning."""
+
 import math
 import subprocess
 import sys
@@ -7,9 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from taichi_sph import wavemaker as wm
-from taichi_sph.case import build
-from taichi_sph.config import ConfigError, load_case
+from taichi_sph.flume import paddle as wm
+from taichi_sph.setup.case import build
+from taichi_sph.setup.config import ConfigError, load_case
 
 ROOT = Path(__file__).resolve().parents[1]
 G = 9.81
@@ -41,7 +42,9 @@ def test_transfer_function_limits_and_value():
     assert np.allclose(wm.piston_transfer(kh), kh, rtol=1e-5)  # shallow: H/S -> kh
     assert np.allclose(wm.piston_transfer([30.0, 1e4]), 2.0, rtol=1e-12)  # deep: H/S -> 2
     x = 1.112
-    assert abs(wm.piston_transfer(x) - 2 * (math.cosh(2 * x) - 1) / (math.sinh(2 * x) + 2 * x)) < 1e-14
+    assert (
+        abs(wm.piston_transfer(x) - 2 * (math.cosh(2 * x) - 1) / (math.sinh(2 * x) + 2 * x)) < 1e-14
+    )
 
 
 def test_second_order_crest_coefficient_and_its_inverse():
@@ -91,14 +94,23 @@ def test_target_x_makes_up_the_viscous_decay_to_the_target_gauge():
     sel = (t > 20) & (t < 30)
     assert abs(eta[sel].max() - eta[sel].min() - 0.1) < 4e-4
     # the case passes the scheme's own nu = alpha h c0 / (2 (d + 2)), so it follows the resolution
-    from taichi_sph.case import paddle_signal
-    gains = [paddle_signal(load_case(ROOT / "configs/regular_h050.yaml",
-                                     [f"resolution.h_over_dx={r}",
-                                      f"wavemaker.regular.target_x={x_t}"]), G).gain
-             for r in (25, 50)]
+    from taichi_sph.setup.case import paddle_signal
+
+    gains = [
+        paddle_signal(
+            load_case(
+                ROOT / "configs/regular_h050.yaml",
+                [f"resolution.h_over_dx={r}", f"wavemaker.regular.target_x={x_t}"],
+            ),
+            G,
+        ).gain
+        for r in (25, 50)
+    ]
     assert abs(math.log(gains[0]) / math.log(gains[1]) - 2) < 1e-9
-    assert abs(gains[1] - 1 / wm.viscous_decay(2 * np.pi / 1.5, 0.5, 0.02 * 0.02 * 22.147 / 8,
-                                               x_t)) < 1e-4
+    assert (
+        abs(gains[1] - 1 / wm.viscous_decay(2 * np.pi / 1.5, 0.5, 0.02 * 0.02 * 22.147 / 8, x_t))
+        < 1e-4
+    )
 
 
 def test_madsen_second_order_stroke_is_small_and_positive_here():
@@ -129,14 +141,17 @@ def write(tmp_path, text):
     return p
 
 
-@pytest.mark.parametrize("text, message", [
-    ("t,x\n0,0\n0.2,1\n0.1,2\n0.3,0\n0.4,0\n", "unsorted time 0.1"),
-    ("t,x\n0,0\n0.1,1\n0.1,2\n0.3,0\n0.4,0\n", "duplicate time 0.1"),
-    ("t,x\n0,0\n0.1,abc\n0.2,0\n0.3,0\n", "line 3"),
-    ("t,x\n0,0\n0.1\n0.2,0\n0.3,0\n", "not two numbers"),
-    ("t,x\n0,0\n0.1,nan\n0.2,0\n0.3,0\n", "line 3"),
-    ("t,x\n0,0\n0.1,0\n", "at least 4 samples"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("t,x\n0,0\n0.2,1\n0.1,2\n0.3,0\n0.4,0\n", "unsorted time 0.1"),
+        ("t,x\n0,0\n0.1,1\n0.1,2\n0.3,0\n0.4,0\n", "duplicate time 0.1"),
+        ("t,x\n0,0\n0.1,abc\n0.2,0\n0.3,0\n", "line 3"),
+        ("t,x\n0,0\n0.1\n0.2,0\n0.3,0\n", "not two numbers"),
+        ("t,x\n0,0\n0.1,nan\n0.2,0\n0.3,0\n", "line 3"),
+        ("t,x\n0,0\n0.1,0\n", "at least 4 samples"),
+    ],
+)
 def test_csv_reader_names_the_bad_row(tmp_path, text, message):
     with pytest.raises(wm.WaveMakerError, match=message):
         wm.read_paddle_csv(write(tmp_path, text))
@@ -149,14 +164,29 @@ def test_record_shorter_than_the_run_stops_the_case(tmp_path):
     case = tmp_path / "case.yaml"
     case.write_text(src.replace("  source: regular", "  source: file\n  file: short.csv"))
     cfg = load_case(case)
-    with pytest.raises(ConfigError, match=r"wavemaker.file .*covers t = 0\.\.1 s but the run"
-                                          r" needs 0\.\.20 s"):
+    with pytest.raises(
+        ConfigError,
+        match=r"wavemaker.file .*covers t = 0\.\.1 s but the run"
+        r" needs 0\.\.20 s",
+    ):
         build(cfg)
 
 
 def test_paddle_is_reproduced_exactly_from_its_own_csv(tmp_path):
-    sig = wm.FocusedSignal(0.65, 12.45, 18.5, 0.2, 0.35, 1.0, 40, "jonswap", 0.64,
-                           ramp_up=1.5, ramp_down=2.0, duration=24.0)
+    sig = wm.FocusedSignal(
+        0.65,
+        12.45,
+        18.5,
+        0.2,
+        0.35,
+        1.0,
+        40,
+        "jonswap",
+        0.64,
+        ramp_up=1.5,
+        ramp_down=2.0,
+        duration=24.0,
+    )
     path = tmp_path / "p.csv"
     wm.write_paddle_csv(path, sig, 24.0, 0.01, "header")
     back = wm.FileSignal(path)
@@ -172,16 +202,35 @@ def test_paddle_is_reproduced_exactly_from_its_own_csv(tmp_path):
 
 def _record_rows(path: Path) -> np.ndarray:
     """A paddle CSV's (t, x) rows as numbers (comment and header lines left out)."""
-    rows = [ln.split(",") for ln in path.read_text().splitlines()
-            if ln and not ln.startswith("#") and ln != "t,x"]
+    rows = [
+        ln.split(",")
+        for ln in path.read_text().splitlines()
+        if ln and not ln.startswith("#") and ln != "t,x"
+    ]
     return np.asarray(rows, float)
 
 
 def test_cli_regenerates_the_shipped_record(tmp_path):
     out = tmp_path / "regen.csv"
-    r = subprocess.run([sys.executable, "-m", "taichi_sph.wavemaker", "configs/focused_h065.yaml",
-                        "--source", "focused", "--dt", "0.01", "--end-time", "24", "--out",
-                        str(out)], cwd=ROOT, capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "taichi_sph.wavemaker",
+            "configs/focused_h065.yaml",
+            "--source",
+            "focused",
+            "--dt",
+            "0.01",
+            "--end-time",
+            "24",
+            "--out",
+            str(out),
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
     shipped, regen = _record_rows(ROOT / "configs/focused_h065_paddle.csv"), _record_rows(out)
     # the same sample times, and each displacement within 1e-12 of the stroke: the digits below
@@ -191,8 +240,19 @@ def test_cli_regenerates_the_shipped_record(tmp_path):
 
 
 def test_cli_reports_a_bad_case_in_one_line(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "taichi_sph.wavemaker", "configs/hydrostatic.yaml",
-                        "--out", str(tmp_path / "x.csv")], cwd=ROOT, capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "taichi_sph.wavemaker",
+            "configs/hydrostatic.yaml",
+            "--out",
+            str(tmp_path / "x.csv"),
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert "wavemaker.source 'none'" in r.stderr
 
@@ -200,8 +260,7 @@ def test_cli_reports_a_bad_case_in_one_line(tmp_path):
 def test_shipped_freak_wave_records_meet_their_targets():
     """WG3 crest 0.19 m to second order at the spectral peak, crest at the deck front at 18.7 s,
     for each depth."""
-    sys.path.insert(0, str(ROOT / "validation"))
-    import focused_tuning as ft
+    from validation import focused_tuning as ft
 
     for d in ft.DEPTHS:
         cfg = load_case(ROOT / "configs" / f"focused_h{d}.yaml")
@@ -218,5 +277,6 @@ def test_shipped_freak_wave_records_meet_their_targets():
 
 
 def build_signal(cfg):
-    return wm.from_config(cfg["wavemaker"], cfg["case"]["reference_depth"], G,
-                          Path(cfg["_source"]).parent)
+    return wm.from_config(
+        cfg["wavemaker"], cfg["case"]["reference_depth"], G, Path(cfg["_source"]).parent
+    )

@@ -2,8 +2,9 @@
 writes plots (PNG) of simulated vs experimental P1/P2 and surge front, the pressure 30, 60 and
 160 mm up the wall against De Courcy et al.'s (2024) converged delta-SPH, and tables of errors.
 
-python validation/dambreak_report.py [--resolution 80] [--out validation/out] [--arch cpu]
+python -m validation.dambreak_report [--resolution 80] [--out validation/out] [--arch cpu]
 """
+
 import argparse
 import json
 import sys
@@ -11,10 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from validation import references as R
 
-from validation import references as R  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def main(argv=None):
@@ -38,11 +38,21 @@ def main(argv=None):
     for case in ("dambreak_buchner", "dambreak_square"):
         runs[case] = out / f"{case}_{tag}"
         if not a.skip_run:
-            rc = simulate([str(ROOT / f"configs/{case}.yaml"), "--resolution", tag, "--out",
-                           str(runs[case]), "--arch", a.arch, "--quiet"])
+            rc = simulate(
+                [
+                    str(ROOT / f"configs/{case}.yaml"),
+                    "--resolution",
+                    tag,
+                    "--out",
+                    str(runs[case]),
+                    "--arch",
+                    a.arch,
+                    "--quiet",
+                ]
+            )
             if rc != 0:
                 return rc
-    from viewer.rundir import RunDir
+    from taichi_sph.output.rundir import RunDir
 
     buchner, square = RunDir(runs["dambreak_buchner"]), RunDir(runs["dambreak_square"])
     H, rho, g = R.run_scales(buchner)
@@ -75,8 +85,7 @@ def main(argv=None):
     fig, axs = plt.subplots(1, 3, figsize=(15, 4))
     for ax, (name, mm) in zip(axs, R.DECOURCY_SENSORS.items()):
         e = R.load(f"decourcy2024_wall_{mm}mm.csv")
-        ax.plot(T, R.smooth(T, d[name] / p_ref, 0.02), lw=0.8,
-                label=f"δ⁺-SPH H/Δx = {tag}")
+        ax.plot(T, R.smooth(T, d[name] / p_ref, 0.02), lw=0.8, label=f"δ⁺-SPH H/Δx = {tag}")
         ax.plot(e["time"], e[name], "k.", ms=2, label="De Courcy et al. (2024), H/Δx = 400")
         ax.set_xlabel("t √(g/H)")
         ax.set_ylabel("p / (ρ g H)")
@@ -85,31 +94,47 @@ def main(argv=None):
         ax.legend()
     fig.tight_layout()
     fig.savefig(out / f"dambreak_wall_profile_{tag}.png", dpi=110)
-    table = {"resolution": a.resolution, **m, "front_max_rel_error": f["max_rel_error"],
-             "front_mean_rel_error": f["mean_rel_error"], "front_speed_sim": f["speed_sim"],
-             "front_speed_exp": f["speed_exp"], "wall_profile": profile}
+    table = {
+        "resolution": a.resolution,
+        **m,
+        "front_max_rel_error": f["max_rel_error"],
+        "front_mean_rel_error": f["mean_rel_error"],
+        "front_speed_sim": f["speed_sim"],
+        "front_speed_exp": f["speed_exp"],
+        "wall_profile": profile,
+    }
     (out / f"dambreak_{tag}.json").write_text(json.dumps(table, indent=2) + "\n")
-    lines = ["| figure | simulated | experiment | tolerance |", "|---|---|---|---|",
-             f"| P1 arrival t√(g/H) | {m['arrival_sim']:.3f} | {m['arrival_exp']:.3f} | ±0.15 |",
-             f"| P1 plateau 2.7–3.0 | {m['plateau_sim']:.3f} | {m['plateau_exp']:.3f} | ±0.08 |",
-             f"| P1 mean 3.5–5.0 | {m['late_sim']:.3f} | {m['late_exp']:.3f} | ±0.08 |",
-             f"| P2 peak (smoothed) | {m['p2_peak_sim']:.3f} at {m['p2_peak_T_sim']:.2f} | "
-             f"{m['p2_peak_exp']:.3f} at {m['p2_peak_T_exp']:.2f} | ±0.1 |",
-             *[f"| P2 mean {t0}–{t1} | {m[f'p2_{t0}_{t1}_sim']:.3f} | "
-               f"{m[f'p2_{t0}_{t1}_exp']:.3f} | "
-               f"{'±0.05 (test at 40)' if (t0, t1) in R.P2_RISE_WINDOWS else 'report'} |"
-               for t0, t1 in R.P2_WINDOWS],
-             f"| P1 second peak | {m.get('second_peak_sim', float('nan')):.3f} at "
-             f"{m.get('second_peak_T_sim', float('nan')):.2f} | 0.88 at 5.83 | report |",
-             f"| front max rel. error T∈[1,2.5] | {f['max_rel_error']:.3f} | | 0.10 |",
-             f"| front speed dZ/dT, T 1.1–2.4 [√(ga)] | {f['speed_sim']:.3f} | "
-             f"{f['speed_exp']:.3f} | report |",
-             "", "Wall pressure against De Courcy et al. (2024), delta-SPH at H/dx = 400 "
-             "(window means of p/(rho g H); tolerance of tests/test_dambreak.py: ±0.08):", "",
-             "| sensor | window t√(g/H) | simulated | De Courcy | difference |",
-             "|---|---|---|---|---|"]
-    lines += [f"| {r['sensor']} ({r['y_mm']} mm) | {r['window'][0]}–{r['window'][1]} | "
-              f"{r['sim']:.3f} | {r['ref']:.3f} | {r['error']:+.3f} |" for r in profile]
+    lines = [
+        "| figure | simulated | experiment | tolerance |",
+        "|---|---|---|---|",
+        f"| P1 arrival t√(g/H) | {m['arrival_sim']:.3f} | {m['arrival_exp']:.3f} | ±0.15 |",
+        f"| P1 plateau 2.7–3.0 | {m['plateau_sim']:.3f} | {m['plateau_exp']:.3f} | ±0.08 |",
+        f"| P1 mean 3.5–5.0 | {m['late_sim']:.3f} | {m['late_exp']:.3f} | ±0.08 |",
+        f"| P2 peak (smoothed) | {m['p2_peak_sim']:.3f} at {m['p2_peak_T_sim']:.2f} | "
+        f"{m['p2_peak_exp']:.3f} at {m['p2_peak_T_exp']:.2f} | ±0.1 |",
+        *[
+            f"| P2 mean {t0}–{t1} | {m[f'p2_{t0}_{t1}_sim']:.3f} | "
+            f"{m[f'p2_{t0}_{t1}_exp']:.3f} | "
+            f"{'±0.05 (test at 40)' if (t0, t1) in R.P2_RISE_WINDOWS else 'report'} |"
+            for t0, t1 in R.P2_WINDOWS
+        ],
+        f"| P1 second peak | {m.get('second_peak_sim', float('nan')):.3f} at "
+        f"{m.get('second_peak_T_sim', float('nan')):.2f} | 0.88 at 5.83 | report |",
+        f"| front max rel. error T∈[1,2.5] | {f['max_rel_error']:.3f} | | 0.10 |",
+        f"| front speed dZ/dT, T 1.1–2.4 [√(ga)] | {f['speed_sim']:.3f} | "
+        f"{f['speed_exp']:.3f} | report |",
+        "",
+        "Wall pressure against De Courcy et al. (2024), delta-SPH at H/dx = 400 "
+        "(window means of p/(rho g H); tolerance of tests/test_dambreak.py: ±0.08):",
+        "",
+        "| sensor | window t√(g/H) | simulated | De Courcy | difference |",
+        "|---|---|---|---|---|",
+    ]
+    lines += [
+        f"| {r['sensor']} ({r['y_mm']} mm) | {r['window'][0]}–{r['window'][1]} | "
+        f"{r['sim']:.3f} | {r['ref']:.3f} | {r['error']:+.3f} |"
+        for r in profile
+    ]
     (out / f"dambreak_{tag}.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
     return 0

@@ -1,4 +1,4 @@
-"""How the dam-break wall pressure at P1 depends on the scheme's settings (issue 2's open gap).
+"""How the dam-break wall pressure at P1 depends on the scheme's settings (the open P1 gap).
 
 Runs configs/dambreak_buchner.yaml at H/dx = 40 to t sqrt(g/H) = 3.2 once per variant (two at a
 time, one thread each, ~1 min per pair on 2 cores) with three extra probes on the right wall:
@@ -8,10 +8,11 @@ t sqrt(g/H) = 2.7-3.0 (the first-impact plateau) and 3.0-3.4, the deepest fluid 
 right wall's equilibrium layer, and P1 measured the way TrixiParticles' reference runs measure it
 (trixi_probe), for a like-for-like comparison with their published P1.
 
-python validation/dambreak_sensitivity.py [--out validation/out/dambreak_sensitivity]
+python -m validation.dambreak_sensitivity [--out validation/out/dambreak_sensitivity]
                                           [--table validation/results/dambreak_sensitivity_h40.md]
                                           [--resolutions 80,120] [--skip-run] [--rerun]
 """
+
 import argparse
 import json
 import subprocess
@@ -20,10 +21,9 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from validation import references as R
 
-from validation import references as R  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]
 
 H, RHO_G_H = 0.6, 1000.0 * 9.81 * 0.6
 WALL_X = 3.2196
@@ -40,8 +40,12 @@ VARIANTS = [
     ("default", "the shipped case (delta+-SPH: TIC and shifting on)", [], ""),
     ("classic", "classic delta-SPH (TIC and shifting off)", ["scheme.tic=false"], ""),
     ("c0x2", "sound speed doubled (c0 = 40 sqrt(gH))", ["physics.u_ref=9.704"], ""),
-    ("linear_eos", "linear equation of state (gamma = 1, as TrixiParticles)",
-     ["physics.water.gamma=1.0"], ""),
+    (
+        "linear_eos",
+        "linear equation of state (gamma = 1, as TrixiParticles)",
+        ["physics.water.gamma=1.0"],
+        "",
+    ),
     ("alpha0", "no artificial viscosity", ["scheme.alpha=0.0"], ""),
     ("delta0", "no density diffusion", ["scheme.delta=0.0"], ""),
     ("cfl05", "CFL 0.5 instead of 1.25", ["scheme.cfl=0.5"], ""),
@@ -49,15 +53,28 @@ VARIANTS = [
 ]
 
 
-def run_variant(out: Path, name: str, sets: list[str], extra: str,
-                resolution: float = 40) -> subprocess.Popen:
+def run_variant(
+    out: Path, name: str, sets: list[str], extra: str, resolution: float = 40
+) -> subprocess.Popen:
     case = out / f"{name}.yaml"
-    case.write_text(f"extends: {ROOT / 'configs/dambreak_buchner.yaml'}\n"
-                    "case: {end_time: 0.8}\n"
-                    "output: {snapshot_interval: 0.02, checkpoint_interval: 0.0}\n"
-                    + EXTRA_PROBES + extra)
-    cmd = [sys.executable, "-m", "taichi_sph.simulate", str(case), "--out", str(out / name),
-           "--resolution", f"{resolution:g}", "--quiet", "--set", "runtime.threads=1"]
+    case.write_text(
+        f"extends: {ROOT / 'configs/dambreak_buchner.yaml'}\n"
+        "case: {end_time: 0.8}\n"
+        "output: {snapshot_interval: 0.02, checkpoint_interval: 0.0}\n" + EXTRA_PROBES + extra
+    )
+    cmd = [
+        sys.executable,
+        "-m",
+        "taichi_sph.simulate",
+        str(case),
+        "--out",
+        str(out / name),
+        "--resolution",
+        f"{resolution:g}",
+        "--quiet",
+        "--set",
+        "runtime.threads=1",
+    ]
     for s in sets:
         cmd += ["--set", s]
     return subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
@@ -126,11 +143,16 @@ def main(argv=None):
     ap.add_argument("--out", default=str(ROOT / "validation/out/dambreak_sensitivity"))
     ap.add_argument("--table", default=str(ROOT / "validation/results/dambreak_sensitivity_h40.md"))
     ap.add_argument("--skip-run", action="store_true", help="only tabulate existing runs")
-    ap.add_argument("--rerun", action="store_true",
-                    help="run every case again (default: runs that finished are reused)")
-    ap.add_argument("--resolutions", default="",
-                    help="also run the shipped case at these H/dx (e.g. 80,120) for a convergence"
-                         " table")
+    ap.add_argument(
+        "--rerun",
+        action="store_true",
+        help="run every case again (default: runs that finished are reused)",
+    )
+    ap.add_argument(
+        "--resolutions",
+        default="",
+        help="also run the shipped case at these H/dx (e.g. 80,120) for a convergence table",
+    )
     a = ap.parse_args(argv)
     finer = [float(r) for r in a.resolutions.split(",") if r]
     out = Path(a.out)
@@ -138,7 +160,7 @@ def main(argv=None):
     if not a.skip_run:
         todo = [v for v in VARIANTS if a.rerun or not complete(out / v[0])]
         for k in range(0, len(todo), 2):
-            jobs = [(v[0], run_variant(out, v[0], v[2], v[3])) for v in todo[k:k + 2]]
+            jobs = [(v[0], run_variant(out, v[0], v[2], v[3])) for v in todo[k : k + 2]]
             for name, job in jobs:
                 _, err = job.communicate()
                 if job.returncode != 0:
@@ -154,26 +176,35 @@ def main(argv=None):
                 return job.returncode
     e = R.load("buchner2002_P1.csv")
     exp = (R.window_mean(e["time"], e["P1"], 2.7, 3.0), R.window_mean(e["time"], e["P1"], 3.0, 3.4))
-    lines = ["Mean p/(rho g H) over t sqrt(g/H) = 2.7-3.0 / 3.0-3.4 at H/dx = 40. Experiment "
-             f"(Buchner 2002, P1): {exp[0]:.3f} / {exp[1]:.3f}.", "",
-             "| variant | P1 (0.07-0.16 m) | y = 0.115 m | 9 mm sensor 0.151-0.160 m | y = 0.03 m "
-             "| deepest fluid past the wall's first layer [dx] | P1, TrixiParticles' probe |",
-             "|---|---|---|---|---|---|---|"]
+    lines = [
+        "Mean p/(rho g H) over t sqrt(g/H) = 2.7-3.0 / 3.0-3.4 at H/dx = 40. Experiment "
+        f"(Buchner 2002, P1): {exp[0]:.3f} / {exp[1]:.3f}.",
+        "",
+        "| variant | P1 (0.07-0.16 m) | y = 0.115 m | 9 mm sensor 0.151-0.160 m | y = 0.03 m "
+        "| deepest fluid past the wall's first layer [dx] | P1, TrixiParticles' probe |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for name, what, _, _ in VARIANTS:
         r = summarise(out / name)
-        cells = " | ".join(f"{r[k][0]:.3f} / {r[k][1]:.3f}" for k in ("P1", "y0115", "sensor9mm",
-                                                                     "y003"))
+        cells = " | ".join(
+            f"{r[k][0]:.3f} / {r[k][1]:.3f}" for k in ("P1", "y0115", "sensor9mm", "y003")
+        )
         lines.append(f"| {name}: {what} | {cells} | {r['past']:.2f} | {r['trixi']:.3f} |")
     if finer:
-        lines += ["", "The shipped case against resolution (same probes and windows):", "",
-                  "| H/dx | P1 (0.07-0.16 m) | y = 0.115 m | 9 mm sensor 0.151-0.160 m | y = 0.03 m "
-                  "| deepest fluid past the wall's first layer [dx] | P1, TrixiParticles' probe |",
-                  "|---|---|---|---|---|---|---|"]
+        lines += [
+            "",
+            "The shipped case against resolution (same probes and windows):",
+            "",
+            "| H/dx | P1 (0.07-0.16 m) | y = 0.115 m | 9 mm sensor 0.151-0.160 m | y = 0.03 m "
+            "| deepest fluid past the wall's first layer [dx] | P1, TrixiParticles' probe |",
+            "|---|---|---|---|---|---|---|",
+        ]
         for r in [40.0] + finer:
             run = out / ("default" if r == 40 else f"default_r{r:g}")
             row = summarise(run, r)
-            cells = " | ".join(f"{row[k][0]:.3f} / {row[k][1]:.3f}"
-                               for k in ("P1", "y0115", "sensor9mm", "y003"))
+            cells = " | ".join(
+                f"{row[k][0]:.3f} / {row[k][1]:.3f}" for k in ("P1", "y0115", "sensor9mm", "y003")
+            )
             lines.append(f"| {r:g} | {cells} | {row['past']:.2f} | {row['trixi']:.3f} |")
     text = "\n".join(lines) + "\n"
     Path(a.table).write_text(text)

@@ -1,21 +1,22 @@
 """The focused group's gauges from fully nonlinear potential flow (HOS), against linear theory
 and, optionally, SPH runs of the same record.
 
-Issue 3 asks for the SPH crest at WG1 within 0.05 s of linear theory; at full amplitude SPH
-comes 0.10 s early. This script asks what fully nonlinear (non-breaking) potential flow gives
-for the same paddle record, independently of SPH: `validation.hos` on a long periodic line,
-the paddle at x = 0. Behind the paddle the record's linear wave field is imposed at every step
-and released over `--relax` metres (a relaxation-zone wavemaker), so the waves evolve
-nonlinearly from the paddle on, as in the flume; `--relax 0` instead starts the linear field
-everywhere at t0 and lets it all evolve (a start-time bracket). Order 1 is linear theory (a
-check of the set-up: it reproduces `wavemaker.linear_elevation`); orders 3-6 add the nonlinear
-interactions; `--nu` adds SPH's artificial viscosity (alpha h c0 / 8). Writes
+The flume's acceptance criterion asks for the SPH crest at WG1 within 0.05 s of linear theory;
+at full amplitude SPH comes 0.10 s early. This script asks what fully nonlinear (non-breaking)
+potential flow gives for the same paddle record, independently of SPH: `validation.hos` on a
+long periodic line, the paddle at x = 0. Behind the paddle the record's linear wave field is
+imposed at every step and released over `--relax` metres (a relaxation-zone wavemaker), so the
+waves evolve nonlinearly from the paddle on, as in the flume; `--relax 0` instead starts the
+linear field everywhere at t0 and lets it all evolve (a start-time bracket). Order 1 is linear
+theory (a check of the set-up: it reproduces `wavemaker.linear_elevation`); orders 3-6 add the
+nonlinear interactions; `--nu` adds SPH's artificial viscosity (alpha h c0 / 8). Writes
 focused_hos.md/.json and a plot.
 
-    python validation/focused_hos.py [--case configs/focused_h065.yaml] [--scale 1.0]
+    python -m validation.focused_hos [--case configs/focused_h065.yaml] [--scale 1.0]
         [--orders 1,4] [--nu NU] [--relax 2 | --relax 0 --t0 0,4,8] [--runs RUN_DIR ...]
         [--out DIR]
 """
+
 import argparse
 import json
 import sys
@@ -23,14 +24,13 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from taichi_sph.flume import paddle as wm
+from taichi_sph.flume.crests import crests
+from taichi_sph.setup.config import load_case
+from validation.hos import HOS
+from validation.references import T_CHAR, load_probe_csv
 
-from benchmarks.focused_wave_study import T_CHAR, crests  # noqa: E402
-from taichi_sph import wavemaker as wm  # noqa: E402
-from taichi_sph.config import load_case  # noqa: E402
-from validation.hos import HOS  # noqa: E402
-from validation.references import load_probe_csv  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]
 
 F_MAX = 2.5  # Hz: the record's content above this is noise
 
@@ -65,14 +65,29 @@ def case_signal(case: Path, scale: float = 1.0):
     g = abs(cfg["physics"]["gravity"][-1])
     wmc = dict(cfg["wavemaker"])
     if scale != 1.0:
-        wmc = {**wmc, "source": "focused",
-               "focused": {**wmc["focused"], "crest": wmc["focused"]["crest"] * scale}}
+        wmc = {
+            **wmc,
+            "source": "focused",
+            "focused": {**wmc["focused"], "crest": wmc["focused"]["crest"] * scale},
+        }
     return cfg, depth, g, wm.from_config(wmc, depth, g, case.parent)
 
 
-def hos_gauges(sig, depth: float, g: float, gauges: dict, t0: float, end_time: float,
-               order: int = 4, length: float = 100.0, points: int = 2048, dt: float = 0.01,
-               k_cut: float = 20.0, nu: float = 0.0, relax: float = 2.0):
+def hos_gauges(
+    sig,
+    depth: float,
+    g: float,
+    gauges: dict,
+    t0: float,
+    end_time: float,
+    order: int = 4,
+    length: float = 100.0,
+    points: int = 2048,
+    dt: float = 0.01,
+    k_cut: float = 20.0,
+    nu: float = 0.0,
+    relax: float = 2.0,
+):
     """HOS elevation at the gauges {name: x}: (times, {name: eta}) on a periodic line from
     -0.7 length to 0.3 length, the damping nu acting in x > 0 only.
     relax = 0: the record's linear field at t0 everywhere, 70 % of the line behind the paddle
@@ -103,8 +118,9 @@ def hos_gauges(sig, depth: float, g: float, gauges: dict, t0: float, end_time: f
 
         after = hold_behind_paddle
 
-    t, p = tank.run(eta0, phi0, t0, end_time, dt, [xg - x0 for xg in gauges.values()],
-                    after_step=after)
+    t, p = tank.run(
+        eta0, phi0, t0, end_time, dt, [xg - x0 for xg in gauges.values()], after_step=after
+    )
     return t, dict(zip(gauges, p.values()))
 
 
@@ -127,21 +143,37 @@ def largest_crest(t, eta):
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--case", default=str(ROOT / "configs" / "focused_h065.yaml"))
-    ap.add_argument("--scale", type=float, default=1.0,
-                    help="synthesise the case's focused group at this times its amplitude")
+    ap.add_argument(
+        "--scale",
+        type=float,
+        default=1.0,
+        help="synthesise the case's focused group at this times its amplitude",
+    )
     ap.add_argument("--t0", default="0", help="HOS start times [s]")
     ap.add_argument("--orders", default="1,4")
     ap.add_argument("--end-time", type=float, default=18.5)
     ap.add_argument("--length", type=float, default=100.0, help="periodic line [m]")
     ap.add_argument("--points", type=int, default=2048)
     ap.add_argument("--dt", type=float, default=0.01)
-    ap.add_argument("--k-cut", type=float, default=20.0,
-                    help="shortest wave kept [rad/m] (the record's 1 Hz is k = 4.1)")
-    ap.add_argument("--nu", type=float, default=0.0,
-                    help="viscous damping [m^2/s], e.g. an SPH run's alpha h c0 / 8")
-    ap.add_argument("--relax", type=float, default=2.0,
-                    help="> 0: hold the linear field behind the paddle, released over this "
-                         "length [m] (a wavemaker); 0: free linear start at t0")
+    ap.add_argument(
+        "--k-cut",
+        type=float,
+        default=20.0,
+        help="shortest wave kept [rad/m] (the record's 1 Hz is k = 4.1)",
+    )
+    ap.add_argument(
+        "--nu",
+        type=float,
+        default=0.0,
+        help="viscous damping [m^2/s], e.g. an SPH run's alpha h c0 / 8",
+    )
+    ap.add_argument(
+        "--relax",
+        type=float,
+        default=2.0,
+        help="> 0: hold the linear field behind the paddle, released over this "
+        "length [m] (a wavemaker); 0: free linear start at t0",
+    )
     ap.add_argument("--runs", nargs="*", default=[], help="SPH run directories to compare")
     ap.add_argument("--out", default=str(ROOT / "runs" / "focused_hos"))
     args = ap.parse_args(argv)
@@ -154,10 +186,17 @@ def main(argv=None) -> int:
 
     t_rec = np.arange(0.0, args.end_time + 20.0, 0.01)
     x_p = sig.state(t_rec)[0]
-    result = {"case": case.name, "scale": args.scale, "depth": depth, "nu": args.nu,
-              "relax": args.relax,
-              "line": [args.length, args.points], "dt": args.dt, "k_cut": args.k_cut,
-              "gauges": {}}
+    result = {
+        "case": case.name,
+        "scale": args.scale,
+        "depth": depth,
+        "nu": args.nu,
+        "relax": args.relax,
+        "line": [args.length, args.points],
+        "dt": args.dt,
+        "k_cut": args.k_cut,
+        "gauges": {},
+    }
     series = {}
     for name, xg in gauges.items():
         lin = wm.linear_elevation(t_rec, x_p, xg, depth, g)
@@ -168,11 +207,27 @@ def main(argv=None) -> int:
 
     for t0 in [float(v) for v in args.t0.split(",")]:
         for order in [int(v) for v in args.orders.split(",")]:
-            tag = (f"HOS M={order}, t0={t0:g} s" + (f", nu={args.nu:g}" if args.nu else "")
-                   + (f", relax {args.relax:g} m" if args.relax else ""))
+            tag = (
+                f"HOS M={order}, t0={t0:g} s"
+                + (f", nu={args.nu:g}" if args.nu else "")
+                + (f", relax {args.relax:g} m" if args.relax else "")
+            )
             try:
-                t, p = hos_gauges(sig, depth, g, gauges, t0, args.end_time, order, args.length,
-                                  args.points, args.dt, args.k_cut, args.nu, args.relax)
+                t, p = hos_gauges(
+                    sig,
+                    depth,
+                    g,
+                    gauges,
+                    t0,
+                    args.end_time,
+                    order,
+                    args.length,
+                    args.points,
+                    args.dt,
+                    args.k_cut,
+                    args.nu,
+                    args.relax,
+                )
             except FloatingPointError as e:
                 print(f"{tag}: {e}")
                 continue
@@ -183,8 +238,10 @@ def main(argv=None) -> int:
                 row[tag] = c
                 row[f"{tag}, largest"] = largest_crest(t, eta)
                 if c:
-                    print(f"{tag} {name}: {c[0]:.4f} m @ {c[1]:.3f} s"
-                          f" ({c[1] - row['linear'][1]:+.3f} s against linear)")
+                    print(
+                        f"{tag} {name}: {c[0]:.4f} m @ {c[1]:.3f} s"
+                        f" ({c[1] - row['linear'][1]:+.3f} s against linear)"
+                    )
     for run in args.runs:
         d = load_probe_csv(Path(run) / "probes/gauges.csv")
         tag = f"SPH {Path(run).name}"
@@ -205,22 +262,29 @@ def main(argv=None) -> int:
 
 def table(result: dict) -> str:
     tags = sorted({k for r in result["gauges"].values() for k in r if k not in ("x", "linear")})
-    rows = ["| gauge | linear crest [m] @ t [s] | model | crest [m] @ t [s] | height vs linear |"
-            " timing vs linear [s] |", "|---|---|---|---|---|---|"]
+    rows = [
+        "| gauge | linear crest [m] @ t [s] | model | crest [m] @ t [s] | height vs linear |"
+        " timing vs linear [s] |",
+        "|---|---|---|---|---|---|",
+    ]
     for name, r in result["gauges"].items():
         al, tl = r["linear"]
         for tag in tags:
             if tag not in r:
                 continue
             c = r[tag]
-            cell = (f"{c[0]:.4f} @ {c[1]:.3f} | {100 * (c[0] / al - 1):+.1f} % |"
-                    f" {c[1] - tl:+.3f}" if c else "- | - | -")
+            cell = (
+                f"{c[0]:.4f} @ {c[1]:.3f} | {100 * (c[0] / al - 1):+.1f} % | {c[1] - tl:+.3f}"
+                if c
+                else "- | - | -"
+            )
             rows.append(f"| {name} | {al:.4f} @ {tl:.3f} | {tag} | {cell} |")
     return "\n".join(rows)
 
 
 def plot(result: dict, series: dict, path: Path, t_end: float) -> None:
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -234,8 +298,10 @@ def plot(result: dict, series: dict, path: Path, t_end: float) -> None:
         ax.set_xlim(max(0.0, t_end - 8.0), t_end)
     np.atleast_1d(axes)[0].legend(loc="upper left", fontsize=7, ncol=3)
     np.atleast_1d(axes)[-1].set_xlabel("t [s]")
-    fig.suptitle(f"{result['case']} (amplitude x {result['scale']:g}): linear theory, "
-                 "fully nonlinear potential flow (HOS) and SPH")
+    fig.suptitle(
+        f"{result['case']} (amplitude x {result['scale']:g}): linear theory, "
+        "fully nonlinear potential flow (HOS) and SPH"
+    )
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -1,4 +1,4 @@
-"""Tune the freak-wave paddle records by wave theory (no SPH): issue 3, NUMERICS 9.
+"""Tune the freak-wave paddle records by wave theory (no SPH; numerics §9).
 
 For each configs/focused_hXXX.yaml the focused group's spectrum shape is fixed (its
 wavemaker.focused block); two numbers are tuned:
@@ -16,8 +16,9 @@ The linear elevation is computed from the sampled paddle record itself
 (taichi_sph.wavemaker.linear_elevation), i.e. with the tapers. The script writes the tuned values
 into the case file, the paddle record next to it, and a table to validation/focused_tuning.md.
 
-    python validation/focused_tuning.py [--check]     (--check: verify only, write nothing)
+    python -m validation.focused_tuning [--check]     (--check: verify only, write nothing)
 """
+
 import argparse
 import re
 import sys
@@ -25,12 +26,11 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from taichi_sph.flume import paddle as wavemaker
+from taichi_sph.flume.crests import largest_crest
+from taichi_sph.setup.config import load_case
 
-from taichi_sph import wavemaker  # noqa: E402
-from taichi_sph.paddle_correction import crest  # noqa: E402
-from taichi_sph.config import load_case  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]
 
 DEPTHS = ("065", "067", "070")
 X_WG3, X_DECK = 11.104, 12.757
@@ -44,7 +44,7 @@ def linear_crests(wm: dict, depth: float, g: float = 9.81):
     x = sig.state(t)[0]
     out = {}
     for name, xg in (("WG1", 6.894), ("WG3", X_WG3), ("DECK", X_DECK)):
-        out[name] = crest(t, wavemaker.linear_elevation(t, x, xg, depth, g))
+        out[name] = largest_crest(t, wavemaker.linear_elevation(t, x, xg, depth, g))
     return sig, out
 
 
@@ -68,23 +68,29 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--check", action="store_true", help="verify the shipped files only")
     args = ap.parse_args(argv)
-    rows = ["| depth H [m] | A_f [m] | t_f [s] | max stroke [m] | WG1 crest [m] @ t [s] |"
-            " WG3 crest [m] @ t [s] | WG3 2nd-order crest [m] | deck crest [m] @ t [s] |",
-            "|" + "---|" * 8]
+    rows = [
+        "| depth H [m] | A_f [m] | t_f [s] | max stroke [m] | WG1 crest [m] @ t [s] |"
+        " WG3 crest [m] @ t [s] | WG3 2nd-order crest [m] | deck crest [m] @ t [s] |",
+        "|" + "---|" * 8,
+    ]
     ok = True
     for d in DEPTHS:
         case = ROOT / "configs" / f"focused_h{d}.yaml"
         cfg, sig, c = tune(case)
         f = cfg["wavemaker"]["focused"]
         stroke = sig.stroke(T_RECORD)
-        rows.append(f"| {cfg['case']['reference_depth']:.2f} | {f['crest']:.4f} |"
-                    f" {f['focus_time']:.3f} | {stroke:.4f} |"
-                    + "".join(f" {c[k][0]:.4f} @ {c[k][1]:.2f} |" for k in ("WG1", "WG3"))
-                    + f" {c['WG3_second_order'][0]:.4f} | {c['DECK'][0]:.4f} @ {c['DECK'][1]:.2f} |")
+        rows.append(
+            f"| {cfg['case']['reference_depth']:.2f} | {f['crest']:.4f} |"
+            f" {f['focus_time']:.3f} | {stroke:.4f} |"
+            + "".join(f" {c[k][0]:.4f} @ {c[k][1]:.2f} |" for k in ("WG1", "WG3"))
+            + f" {c['WG3_second_order'][0]:.4f} | {c['DECK'][0]:.4f} @ {c['DECK'][1]:.2f} |"
+        )
         if args.check:
             shipped = load_case(case)["wavemaker"]["focused"]
-            same = (abs(shipped["crest"] - f["crest"]) < 1e-5
-                    and abs(shipped["focus_time"] - f["focus_time"]) < 1e-3)
+            same = (
+                abs(shipped["crest"] - f["crest"]) < 1e-5
+                and abs(shipped["focus_time"] - f["focus_time"]) < 1e-3
+            )
             print(f"{case.name}: {'tuned' if same else 'NOT tuned'}")
             ok &= same
             continue
@@ -92,22 +98,28 @@ def main(argv=None) -> int:
         text = re.sub(r"(\n    focus_time: )\S+", rf"\g<1>{f['focus_time']}", text)
         text = re.sub(r"(\n    crest: )\S+", rf"\g<1>{f['crest']}", text)
         case.write_text(text)
-        header = (f"paddle displacement x_p(t) for {cfg['case']['name']} (focused, tuned by"
-                  " validation/focused_tuning.py)\ncolumns: t [s], x [m] (piston home = 0)")
-        wavemaker.write_paddle_csv(case.parent / cfg["wavemaker"]["file"], sig, T_RECORD, DT,
-                                   header)
-        print(f"{case.name}: A_f = {f['crest']} m, t_f = {f['focus_time']} s -> wrote"
-              f" {cfg['wavemaker']['file']}")
+        header = (
+            f"paddle displacement x_p(t) for {cfg['case']['name']} (focused, tuned by"
+            " validation/focused_tuning.py)\ncolumns: t [s], x [m] (piston home = 0)"
+        )
+        wavemaker.write_paddle_csv(
+            case.parent / cfg["wavemaker"]["file"], sig, T_RECORD, DT, header
+        )
+        print(
+            f"{case.name}: A_f = {f['crest']} m, t_f = {f['focus_time']} s -> wrote"
+            f" {cfg['wavemaker']['file']}"
+        )
     table = "\n".join(rows)
     print(table)
     if not args.check:
         (ROOT / "validation" / "focused_tuning.md").write_text(
             "# Freak-wave paddle records: tuning by wave theory\n\n"
-            "Written by `python validation/focused_tuning.py` (see its docstring). Targets:"
+            "Written by `python -m validation.focused_tuning` (see its docstring). Targets:"
             f" crest {CREST_WG3} m at WG3 (x = {X_WG3} m) to second order (Stokes, at the"
             f" spectral peak), largest crest at the deck front (x = {X_DECK} m) at t = {T_DECK}"
             " s. Crests and times are linear, from the sampled paddle records (far field,"
-            " evanescent modes left out), except the second-order column.\n\n" + table + "\n")
+            " evanescent modes left out), except the second-order column.\n\n" + table + "\n"
+        )
     return 0 if ok else 1
 
 

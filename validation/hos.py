@@ -19,6 +19,7 @@ and a Fourier mode exp(i k x) of the potential at z = 0 has d_z^j = |k|^j (j eve
 |k| < 2 k_Nyquist / (M + 2). Optional weak viscous damping (`nu`). Classical RK4 in time.
 Plain numpy, no Taichi: it is a check of the solver, not part of it.
 """
+
 import math
 
 import numpy as np
@@ -27,8 +28,16 @@ import numpy as np
 class HOS:
     """Periodic HOS wave tank of length `length` [m] with `n` points, depth `depth` [m]."""
 
-    def __init__(self, length: float, n: int, depth: float, order: int = 4, g: float = 9.81,
-                 k_cut: float = math.inf, nu: float = 0.0):
+    def __init__(
+        self,
+        length: float,
+        n: int,
+        depth: float,
+        order: int = 4,
+        g: float = 9.81,
+        k_cut: float = math.inf,
+        nu: float = 0.0,
+    ):
         self.x = np.arange(n) * (length / n)
         self.depth, self.order, self.g, self.nu = depth, order, g, nu
         self.damped = np.ones(n)  # where the damping acts (1) or not (0)
@@ -38,7 +47,7 @@ class HOS:
         self.keep = self.k < min(2 * self.k[-1] / (order + 2), k_cut)
         th = np.tanh(self.k * depth)
         # d_z^j at z = 0 of each mode, j = 0 .. order
-        self.dz = [self.k ** j * (th if j % 2 else 1.0) for j in range(order + 1)]
+        self.dz = [self.k**j * (th if j % 2 else 1.0) for j in range(order + 1)]
 
     def _filter(self, f):
         return np.fft.irfft(np.fft.rfft(f) * self.keep, len(self.x))
@@ -72,7 +81,7 @@ class HOS:
         Dias, Dyachenko & Zakharov 2008), so nu can stand for SPH's artificial viscosity."""
         if self.nu == 0.0:
             return 0.0
-        return self.damped * np.fft.irfft(-2 * self.nu * self.k ** 2 * np.fft.rfft(f), len(self.x))
+        return self.damped * np.fft.irfft(-2 * self.nu * self.k**2 * np.fft.rfft(f), len(self.x))
 
     def rhs(self, eta, phi_s):
         w = self.vertical_velocity(eta, phi_s)
@@ -80,12 +89,23 @@ class HOS:
         if self.order == 1:
             return w + self._damping(eta), -self.g * eta + self._damping(phi_s)
         slope = 1.0 + ex * ex
-        return (self._filter(-ex * px + slope * w) + self._damping(eta),
-                self._filter(-self.g * eta - 0.5 * px * px + 0.5 * slope * w * w)
-                + self._damping(phi_s))
+        return (
+            self._filter(-ex * px + slope * w) + self._damping(eta),
+            self._filter(-self.g * eta - 0.5 * px * px + 0.5 * slope * w * w)
+            + self._damping(phi_s),
+        )
 
-    def run(self, eta, phi_s, t0: float, t1: float, dt: float, probes, sample: float = 0.01,
-            after_step=None):
+    def run(
+        self,
+        eta,
+        phi_s,
+        t0: float,
+        t1: float,
+        dt: float,
+        probes,
+        sample: float = 0.01,
+        after_step=None,
+    ):
         """Integrate from t0 to t1; return (times, {x: eta(x, t)}) at the probes every `sample` s,
         eta at a probe interpolated spectrally (exact for the band-limited field).
         after_step(t, eta, phi_s) -> (eta, phi_s), if given, acts after every step (forcing)."""

@@ -1,4 +1,5 @@
 """Published reference data and the comparisons the validation tests and scripts make."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -6,6 +7,8 @@ from pathlib import Path
 import numpy as np
 
 DATA = Path(__file__).parent / "data"
+
+T_CHAR = 1.563  # s, the paper's characteristic period (its 4.2): a group's crests are ~T apart
 
 
 def load(name: str) -> dict[str, np.ndarray]:
@@ -15,11 +18,10 @@ def load(name: str) -> dict[str, np.ndarray]:
 
 def load_probe_csv(path) -> dict[str, np.ndarray]:
     """A CSV with '#' comments and one header row (e.g. a run's probes/<family>.csv) as
-    {column: array}."""
-    lines = [ln for ln in Path(path).read_text().splitlines() if ln and not ln.startswith("#")]
-    header = [c.strip() for c in lines[0].split(",")]
-    rows = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
-    return {c: rows[:, k] for k, c in enumerate(header)}
+    {column: array} (taichi_sph.output.rundir.read_csv)."""
+    from taichi_sph.output.rundir import read_csv
+
+    return read_csv(Path(path))
 
 
 def run_wall_s(summary: dict):
@@ -28,11 +30,11 @@ def run_wall_s(summary: dict):
 
 
 def run_viscosity(run_dir, cfg: dict) -> float:
-    """nu = alpha h c0 / (2 (d + 2)) [m^2/s] of a run's artificial viscosity (NUMERICS 2), from
+    """nu = alpha h c0 / (2 (d + 2)) [m^2/s] of a run's artificial viscosity (numerics §2), from
     its run.json (h, c0) and its case (alpha, dim)."""
     import json
 
-    from taichi_sph.damping import kinematic_viscosity
+    from taichi_sph.flume.damping import kinematic_viscosity
 
     info = json.loads((Path(run_dir) / "run.json").read_text())
     return kinematic_viscosity(cfg["scheme"]["alpha"], info["h"], info["c0"], cfg["case"]["dim"])
@@ -74,7 +76,8 @@ def dambreak_metrics(run_dir, H: float = 0.6, g: float = 9.81, rho: float = 1000
         return float(t[np.argmax(p > level)])
 
     out = {
-        "arrival_sim": arrival(T, p1), "arrival_exp": arrival(e1["time"], e1["P1"]),
+        "arrival_sim": arrival(T, p1),
+        "arrival_exp": arrival(e1["time"], e1["P1"]),
         "plateau_sim": window_mean(T, p1, 2.7, 3.0),
         "plateau_exp": window_mean(e1["time"], e1["P1"], 2.7, 3.0),
         "late_sim": window_mean(T, p1, 3.5, 5.0),
@@ -107,8 +110,11 @@ def run_scales(rd) -> tuple[float, float, float]:
     """(H, rho, g) of a run (a viewer.rundir.RunDir) from its config: case.reference_depth, the
     water's rho0 and |gravity|."""
     cfg = rd.info["config"]
-    return (cfg["case"]["reference_depth"], cfg["physics"]["water"]["rho0"],
-            float(np.linalg.norm(cfg["physics"]["gravity"])))
+    return (
+        cfg["case"]["reference_depth"],
+        cfg["physics"]["water"]["rho0"],
+        float(np.linalg.norm(cfg["physics"]["gravity"])),
+    )
 
 
 def dambreak_wall_profile(run_dir) -> list[dict]:
@@ -116,7 +122,7 @@ def dambreak_wall_profile(run_dir) -> list[dict]:
     against their converged delta-SPH, as means over WALL_PROFILE_WINDOWS in p/(rho g H): a
     solver-to-solver check of the pressure along the wall, which the experiment's one sensor
     (P1) cannot give."""
-    from viewer.rundir import RunDir
+    from taichi_sph.output.rundir import RunDir
 
     rd = RunDir(run_dir)
     H, rho, g = run_scales(rd)
@@ -128,8 +134,16 @@ def dambreak_wall_profile(run_dir) -> list[dict]:
         p = d[name] / (rho * g * H)
         for t0, t1 in WALL_PROFILE_WINDOWS:
             sim, dc = window_mean(T, p, t0, t1), time_mean(ref["time"], ref[name], t0, t1)
-            rows.append({"sensor": name, "y_mm": mm, "window": (t0, t1), "sim": sim,
-                         "ref": dc, "error": sim - dc})
+            rows.append(
+                {
+                    "sensor": name,
+                    "y_mm": mm,
+                    "window": (t0, t1),
+                    "sim": sim,
+                    "ref": dc,
+                    "error": sim - dc,
+                }
+            )
     return rows
 
 
@@ -141,10 +155,15 @@ def surge_front_error(run_dir, a: float, g: float = 9.81, t_range=(1.0, 2.5)) ->
     sel = (ref["T"] >= t_range[0]) & (ref["T"] <= t_range[1])
     z_sim = np.interp(ref["T"][sel], T, Z)
     rel = (z_sim - ref["Z"][sel]) / ref["Z"][sel]
-    return {"T": ref["T"][sel], "Z_exp": ref["Z"][sel], "Z_sim": z_sim,
-            "max_rel_error": float(np.abs(rel).max()), "mean_rel_error": float(rel.mean()),
-            "speed_sim": surge_front_speed(T, Z),
-            "speed_exp": surge_front_speed(ref["T"], ref["Z"])}
+    return {
+        "T": ref["T"][sel],
+        "Z_exp": ref["Z"][sel],
+        "Z_sim": z_sim,
+        "max_rel_error": float(np.abs(rel).max()),
+        "mean_rel_error": float(rel.mean()),
+        "speed_sim": surge_front_speed(T, Z),
+        "speed_exp": surge_front_speed(ref["T"], ref["Z"]),
+    }
 
 
 def surge_front_speed(T, Z, t_range=(1.1, 2.4)) -> float:
@@ -177,7 +196,7 @@ def impinging_jet_pressure(y, jet_width: float) -> np.ndarray:
 def jet_impact_errors(run_dir, t_window=(0.6, 1.4)) -> dict:
     """The jet_impact case against impinging_jet_pressure: mean wall pressure per probe over
     t_window (steady impingement) and the wall's F_x against the momentum flux rho U^2 b."""
-    from viewer.rundir import RunDir
+    from taichi_sph.output.rundir import RunDir
 
     rd = RunDir(run_dir)
     cfg = rd.info["config"]
@@ -193,9 +212,15 @@ def jet_impact_errors(run_dir, t_window=(0.6, 1.4)) -> dict:
     f = rd.probes("forces")
     fsel = (f["time"] > t_window[0]) & (f["time"] < t_window[1])
     fx = float(next(f[c][fsel].mean() for c in f if c.endswith("_Fx")))
-    return {"y_over_b": {n: yy / b for n, yy in probes.items()}, "sim": sim, "theory": theory,
-            "max_abs_error": max(abs(sim[n] - theory[n]) for n in probes),
-            "fx": fx, "fx_theory": rho * u * u * b, "fx_rel_error": fx / (rho * u * u * b) - 1}
+    return {
+        "y_over_b": {n: yy / b for n, yy in probes.items()},
+        "sim": sim,
+        "theory": theory,
+        "max_abs_error": max(abs(sim[n] - theory[n]) for n in probes),
+        "fx": fx,
+        "fx_theory": rho * u * u * b,
+        "fx_rel_error": fx / (rho * u * u * b) - 1,
+    }
 
 
 def dambreak_quasi_steady_p1(run_dir, probe: str = "P1", upstream=(0.09, 0.18)) -> list[dict]:
@@ -206,12 +231,13 @@ def dambreak_quasi_steady_p1(run_dir, probe: str = "P1", upstream=(0.09, 0.18)) 
     +-0.025 s; pressures in rho g H (H = case.reference_depth). `p1_arrived` is the steady-jet
     value of the water that is at the wall at t: the band's value at t - x_b / u, x_b the band's
     mean distance from the wall (interpolated between snapshots)."""
-    from viewer.rundir import RunDir
+    from taichi_sph.output.rundir import RunDir
 
     rd = RunDir(run_dir)
     cfg, dx = rd.info["config"], rd.dx()
-    (wall_x, y0), (_, y1) = next(q["segment"] for q in cfg["probes"]["pressure"]
-                                 if q["name"] == probe)
+    (wall_x, y0), (_, y1) = next(
+        q["segment"] for q in cfg["probes"]["pressure"] if q["name"] == probe
+    )
     H, rho, g = run_scales(rd)
     face = (np.floor(wall_x / dx - 0.5) + 1.0) * dx  # midway between fluid and ghost lattice
     p = rd.probes("pressure")
@@ -228,9 +254,16 @@ def dambreak_quasi_steady_p1(run_dir, probe: str = "P1", upstream=(0.09, 0.18)) 
         qs = 0.5 * rho * U * U * impinging_jet_pressure(ys, 2 * d).mean()
         qs += rho * g * np.clip(d - ys, 0.0, None).mean()
         sel = np.abs(p["time"] - t) < 0.025
-        rows.append({"t": t, "T": t * np.sqrt(g / H), "depth": d, "u": U,
-                     "p1_quasi_steady": float(qs / (rho * g * H)),
-                     "p1_sim": float(p[probe][sel].mean() / (rho * g * H))})
+        rows.append(
+            {
+                "t": t,
+                "T": t * np.sqrt(g / H),
+                "depth": d,
+                "u": U,
+                "p1_quasi_steady": float(qs / (rho * g * H)),
+                "p1_sim": float(p[probe][sel].mean() / (rho * g * H)),
+            }
+        )
     if rows:
         ts = np.array([r["t"] for r in rows])
         qs = np.array([r["p1_quasi_steady"] for r in rows])

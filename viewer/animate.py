@@ -4,6 +4,7 @@ Renders the frames first when the frame folder has none for the requested field/
 options as viewer.render), then writes MP4 (H.264 through imageio-ffmpeg's bundled ffmpeg binary:
 no system ffmpeg needed) and/or GIF.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -24,23 +25,29 @@ def write_movie(frames: list[Path], path: Path, fps: float) -> None:
     first = imageio.imread(frames[0])
     h, w = first.shape[:2]
     if path.suffix.lower() == ".gif":
-        imageio.mimsave(path, [imageio.imread(f)[:, :, :3] for f in frames],
-                        duration=1.0 / fps, loop=0)
+        imageio.mimsave(
+            path, [imageio.imread(f)[:, :, :3] for f in frames], duration=1.0 / fps, loop=0
+        )
         return
     # H.264 wants even dimensions
     he, we = h - h % 2, w - w % 2
-    with imageio.get_writer(path, fps=fps, codec="libx264", quality=8, macro_block_size=1,
-                            pixelformat="yuv420p") as out:
+    with imageio.get_writer(
+        path, fps=fps, codec="libx264", quality=8, macro_block_size=1, pixelformat="yuv420p"
+    ) as out:
         for f in frames:
             img = imageio.imread(f)[:he, :we, :3]
             if img.shape[:2] != (he, we):
-                raise ViewerError(f"{f}: frame size {img.shape[1]}x{img.shape[0]} differs from"
-                                  f" the first frame's {we}x{he}")
+                raise ViewerError(
+                    f"{f}: frame size {img.shape[1]}x{img.shape[0]} differs from"
+                    f" the first frame's {we}x{he}"
+                )
             out.append_data(np.ascontiguousarray(img))
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m viewer.animate", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(
+        prog="python -m viewer.animate", description=__doc__.splitlines()[0]
+    )
     ap.add_argument("run_dir")
     ap.add_argument("--fps", type=float, default=10.0)
     ap.add_argument("--format", default="mp4", choices=("mp4", "gif", "both"))
@@ -55,7 +62,7 @@ def main(argv=None) -> int:
     args.field = args.field or "pressure"
     args.view = args.view or "contour"
     args.backend = args.backend or "auto"
-    args.vrange = getattr(args, "range")
+    args.vrange = args.range
 
     def body():
         run = RunDir(args.run_dir)

@@ -4,6 +4,7 @@ f(x) = sum_j f_j W(x - x_j) V_j / sum_j W V_j over fluid particles within 2h; a 
 sum is below 1/2 (outside the water: the free surface sits where it is 1/2) is left empty (NaN).
 Vorticity is computed on the grid from the interpolated velocity.
 """
+
 from __future__ import annotations
 
 import math
@@ -14,7 +15,7 @@ from scipy.spatial import cKDTree
 
 
 def wendland(r, h):
-    """Wendland C2 in 2D (NUMERICS 1)."""
+    """Wendland C2 in 2D (numerics §1)."""
     q = np.clip(r / h, 0.0, 2.0)
     return 7.0 / (4.0 * math.pi * h * h) * (1 - q / 2) ** 4 * (2 * q + 1)
 
@@ -31,8 +32,14 @@ def particle_values(snap: dict, field: str) -> np.ndarray:
     raise KeyError(field)
 
 
-def to_grid(points: np.ndarray, values: np.ndarray, dx: float, window, spacing: float | None = None,
-            h_ratio: float = 2.0):
+def to_grid(
+    points: np.ndarray,
+    values: np.ndarray,
+    dx: float,
+    window,
+    spacing: float | None = None,
+    h_ratio: float = 2.0,
+):
     """(X, Y, F, S): grid nodes, interpolated values (one column per value component), kernel sum.
 
     `values` is (n,) or (n, k); `window` = (x0, x1, y0, y1)."""
@@ -43,8 +50,12 @@ def to_grid(points: np.ndarray, values: np.ndarray, dx: float, window, spacing: 
     ys = np.arange(y0, y1 + 0.5 * s, s)
     X, Y = np.meshgrid(xs, ys)
     nodes = np.column_stack([X.ravel(), Y.ravel()])
-    keep = ((points[:, 0] > x0 - 2 * h) & (points[:, 0] < x1 + 2 * h)
-            & (points[:, 1] > y0 - 2 * h) & (points[:, 1] < y1 + 2 * h))
+    keep = (
+        (points[:, 0] > x0 - 2 * h)
+        & (points[:, 0] < x1 + 2 * h)
+        & (points[:, 1] > y0 - 2 * h)
+        & (points[:, 1] < y1 + 2 * h)
+    )
     pts = points[keep]
     vals = np.asarray(values, float)[keep]
     if vals.ndim == 1:
@@ -52,8 +63,9 @@ def to_grid(points: np.ndarray, values: np.ndarray, dx: float, window, spacing: 
     if len(pts) == 0:
         return X, Y, np.full(X.shape + (vals.shape[1],), np.nan), np.zeros(X.shape)
     dist = cKDTree(nodes).sparse_distance_matrix(cKDTree(pts), 2 * h, output_type="coo_matrix")
-    w = coo_matrix((wendland(dist.data, h) * dx * dx, (dist.row, dist.col)),
-                   shape=(len(nodes), len(pts))).tocsr()
+    w = coo_matrix(
+        (wendland(dist.data, h) * dx * dx, (dist.row, dist.col)), shape=(len(nodes), len(pts))
+    ).tocsr()
     S = np.asarray(w.sum(axis=1)).ravel()
     F = w @ vals
     with np.errstate(invalid="ignore", divide="ignore"):

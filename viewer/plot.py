@@ -9,6 +9,7 @@ References are often nondimensional: `--nondim H` plots time as t sqrt(g/H) and 
 p/(rho g H) (rho = 1000 kg/m^3), the axes of the Buchner data; or give explicit scales with
 `--time-scale` and `--value-scale` (simulated values are divided by them).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -20,8 +21,15 @@ import numpy as np
 
 from .rundir import RunDir, ViewerError, read_csv, run_cli
 
-UNITS = {"pressure": "Pa", "gauges": "m", "velocity": "m/s", "forces": "N/m",
-         "green_water": "m³/m", "paddle": "m, m/s", "front": "m"}
+UNITS = {
+    "pressure": "Pa",
+    "gauges": "m",
+    "velocity": "m/s",
+    "forces": "N/m",
+    "green_water": "m³/m",
+    "paddle": "m, m/s",
+    "front": "m",
+}
 
 
 def load_reference(text: str):
@@ -49,10 +57,21 @@ def moving_average(t, y, window: float):
     return np.convolve(y, np.ones(n) / n, mode="same")
 
 
-def plot_family(runs: list[RunDir], labels: list[str], family: str, refs, out: Path,
-                columns=None, time_scale=1.0, value_scale=1.0, time_label="t [s]",
-                window: float = 0.0, t_range=None) -> Path:
+def plot_family(
+    runs: list[RunDir],
+    labels: list[str],
+    family: str,
+    refs,
+    out: Path,
+    columns=None,
+    time_scale=1.0,
+    value_scale=1.0,
+    time_label="t [s]",
+    window: float = 0.0,
+    t_range=None,
+) -> Path:
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -69,8 +88,9 @@ def plot_family(runs: list[RunDir], labels: list[str], family: str, refs, out: P
     cols = [c for c in cols if any(c in d for d in present)]
     if not cols:
         raise ViewerError(f"probes/{family}.csv: none of the columns {columns} found")
-    fig, axes = plt.subplots(len(cols), 1, figsize=(10, 2.4 * len(cols) + 0.6), sharex=True,
-                             squeeze=False)
+    fig, axes = plt.subplots(
+        len(cols), 1, figsize=(10, 2.4 * len(cols) + 0.6), sharex=True, squeeze=False
+    )
     for ax, c in zip(axes[:, 0], cols):
         for d, lab in zip(data, labels):
             if d is not None and c in d:
@@ -98,16 +118,27 @@ def plot_family(runs: list[RunDir], labels: list[str], family: str, refs, out: P
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m viewer.plot", description=__doc__.splitlines()[0])
     ap.add_argument("run_dirs", nargs="+")
-    ap.add_argument("--family", default="all", help="probe file stem (pressure, gauges, ...) or all")
+    ap.add_argument(
+        "--family", default="all", help="probe file stem (pressure, gauges, ...) or all"
+    )
     ap.add_argument("--columns", help="comma-separated probe columns (default: all)")
     ap.add_argument("--reference", action="append", default=[], metavar="FILE[:COLUMN]")
     ap.add_argument("--labels", help="comma-separated run labels (default: folder names)")
-    ap.add_argument("--nondim", type=float, metavar="H",
-                    help="t sqrt(g/H) and p/(rho g H) axes (pressure family)")
+    ap.add_argument(
+        "--nondim",
+        type=float,
+        metavar="H",
+        help="t sqrt(g/H) and p/(rho g H) axes (pressure family)",
+    )
     ap.add_argument("--time-scale", type=float, default=1.0)
     ap.add_argument("--value-scale", type=float, default=1.0)
-    ap.add_argument("--filter", type=float, default=0.0, metavar="SECONDS",
-                    help="moving average over this window (a transducer's response)")
+    ap.add_argument(
+        "--filter",
+        type=float,
+        default=0.0,
+        metavar="SECONDS",
+        help="moving average over this window (a transducer's response)",
+    )
     ap.add_argument("--xlim", help="T0,T1: time range shown (in the plotted time axis)")
     ap.add_argument("--out", help="output folder (default: FIRST_RUN/plots)")
     args = ap.parse_args(argv)
@@ -122,17 +153,30 @@ def main(argv=None) -> int:
         if args.nondim:
             ts, vs = math.sqrt(args.nondim / 9.81), 1000.0 * 9.81 * args.nondim
             tl = "t sqrt(g/H)"
-        families = (sorted({f for r in runs for f in r.probe_files()} - {"diagnostics"})
-                    if args.family == "all" else [args.family])
+        families = (
+            sorted({f for r in runs for f in r.probe_files()} - {"diagnostics"})
+            if args.family == "all"
+            else [args.family]
+        )
         if not families:
             raise ViewerError(f"{runs[0].path}: no probe files")
         out = Path(args.out) if args.out else runs[0].path / "plots"
         cols = args.columns.split(",") if args.columns else None
         for fam in families:
             scale = (ts, vs if fam == "pressure" else 1.0) if args.nondim else (ts, vs)
-            p = plot_family(runs, labels, fam, refs, out / f"{fam}.png", cols, scale[0],
-                            scale[1], tl, args.filter,
-                            [float(v) for v in args.xlim.split(",")] if args.xlim else None)
+            p = plot_family(
+                runs,
+                labels,
+                fam,
+                refs,
+                out / f"{fam}.png",
+                cols,
+                scale[0],
+                scale[1],
+                tl,
+                args.filter,
+                [float(v) for v in args.xlim.split(",")] if args.xlim else None,
+            )
             print(f"wrote {p}")
 
     return run_cli(body)

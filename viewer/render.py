@@ -11,6 +11,7 @@ Backends: matplotlib (Agg, needs no OpenGL; axes, iso-lines) and pyvista/VTK off
 OSMesa; fastest for big particle clouds). `--backend auto` uses pyvista for the particle view
 when it can open an offscreen window and matplotlib otherwise; `--backend` forces one.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -23,8 +24,13 @@ import numpy as np
 from .fields import particle_values, to_grid, vorticity
 from .rundir import FIELDS, UNITS, RunDir, ViewerError, run_cli
 
-LABELS = {"pressure": "pressure", "velocity": "|u|", "vorticity": "vorticity ω_z",
-          "density": "density", "phase": "phase (0 water, 1 air)"}
+LABELS = {
+    "pressure": "pressure",
+    "velocity": "|u|",
+    "vorticity": "vorticity ω_z",
+    "density": "density",
+    "phase": "phase (0 water, 1 air)",
+}
 
 
 def parse_pair(text: str | None, what: str, n: int = 2, allow_auto: bool = False):
@@ -48,14 +54,26 @@ def parse_pair(text: str | None, what: str, n: int = 2, allow_auto: bool = False
 class Frame:
     """What one image shows: the data, prepared once, independent of the backend."""
 
-    def __init__(self, snap: dict, t: float, field: str, view: str, dx: float, window,
-                 hide_air: bool, spacing: float | None, pixels: int = 1400):
+    def __init__(
+        self,
+        snap: dict,
+        t: float,
+        field: str,
+        view: str,
+        dx: float,
+        window,
+        hide_air: bool,
+        spacing: float | None,
+        pixels: int = 1400,
+    ):
         if field not in FIELDS:
             raise ViewerError(f"--field {field!r}: one of {', '.join(FIELDS)}")
         need = "velocity" if field in ("velocity", "vorticity") else field
         if need not in snap:
-            raise ViewerError(f"snapshot has no field {need!r} (fields: "
-                              f"{', '.join(k for k in snap if k != 'points')})")
+            raise ViewerError(
+                f"snapshot has no field {need!r} (fields: "
+                f"{', '.join(k for k in snap if k != 'points')})"
+            )
         self.t, self.field, self.view, self.dx = t, field, view, dx
         kind = snap["kind"]
         fluid = kind == 0
@@ -64,16 +82,21 @@ class Frame:
         pts = snap["points"]
         x0, x1, y0, y1 = window
         margin = 4.0 * dx  # the kernel support reaches this far into the window
-        near = ((pts[:, 0] > x0 - margin) & (pts[:, 0] < x1 + margin)
-                & (pts[:, 1] > y0 - margin) & (pts[:, 1] < y1 + margin))
+        near = (
+            (pts[:, 0] > x0 - margin)
+            & (pts[:, 0] < x1 + margin)
+            & (pts[:, 1] > y0 - margin)
+            & (pts[:, 1] < y1 + margin)
+        )
         fluid &= near
         self.walls = pts[(kind == 1) & near]
         self.points = pts[fluid]
         self.window = window
         if view == "particles":
             if field == "vorticity":
-                raise ViewerError("--field vorticity needs the contour view (it is computed on"
-                                  " the grid)")
+                raise ViewerError(
+                    "--field vorticity needs the contour view (it is computed on the grid)"
+                )
             self.values = particle_values(snap, field)[fluid]
         else:
             # grid no finer than dx/2 nor than the image's pixels (a 20 m flume on 1600 px)
@@ -82,8 +105,9 @@ class Frame:
                 X, Y, F, _ = to_grid(self.points, snap["velocity"][fluid, :2], dx, window, s)
                 self.grid = (X, Y, vorticity(F[..., 0], F[..., 1], s))
             else:
-                X, Y, F, _ = to_grid(self.points, particle_values(snap, field)[fluid], dx,
-                                     window, s)
+                X, Y, F, _ = to_grid(
+                    self.points, particle_values(snap, field)[fluid], dx, window, s
+                )
                 self.grid = (X, Y, F[..., 0])
 
     def data_range(self):
@@ -95,9 +119,11 @@ class Frame:
 
 
 # ---------------------------------------------------------------------------- matplotlib
-def draw_matplotlib(frame: Frame, path: Path, size, vrange, title: str,
-                    vertical: str = "y") -> None:
+def draw_matplotlib(
+    frame: Frame, path: Path, size, vrange, title: str, vertical: str = "y"
+) -> None:
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -117,8 +143,17 @@ def draw_matplotlib(frame: Frame, path: Path, size, vrange, title: str,
     vmin, vmax = vrange
     cmap = plt.get_cmap("jet")
     if frame.view == "particles":
-        art = ax.scatter(frame.points[:, 0], frame.points[:, 1], c=frame.values, s=marker,
-                         marker="s", linewidths=0, cmap=cmap, vmin=vmin, vmax=vmax)
+        art = ax.scatter(
+            frame.points[:, 0],
+            frame.points[:, 1],
+            c=frame.values,
+            s=marker,
+            marker="s",
+            linewidths=0,
+            cmap=cmap,
+            vmin=vmin,
+            vmax=vmax,
+        )
     else:
         X, Y, F = frame.grid
         levels = np.linspace(vmin, vmax, 25)
@@ -127,8 +162,9 @@ def draw_matplotlib(frame: Frame, path: Path, size, vrange, title: str,
         if np.isfinite(F).sum() > 4 and vmax > vmin:
             ax.contour(X, Y, Fc, levels=levels[::3], colors="k", linewidths=0.3)
     if len(frame.walls):
-        ax.scatter(frame.walls[:, 0], frame.walls[:, 1], s=marker, marker="s", c="0.55",
-                   linewidths=0)
+        ax.scatter(
+            frame.walls[:, 0], frame.walls[:, 1], s=marker, marker="s", c="0.55", linewidths=0
+        )
     cb = fig.colorbar(art, cax=cax)
     cb.set_label(f"{LABELS[frame.field]} [{UNITS[frame.field]}]")
     ax.set_title(f"{title}    t = {frame.t:.3f} s", fontsize=10)
@@ -160,23 +196,49 @@ class PyvistaRenderer:
         x0, x1, y0, y1 = frame.window
         w, _ = self.size
         px = max(2.0, frame.dx * 0.86 * w / (x1 - x0))
-        bar = dict(title=f"{LABELS[frame.field]} [{UNITS[frame.field]}]", color="black",
-                   vertical=True, position_x=0.9, position_y=0.15, height=0.7, width=0.05,
-                   fmt="%.4g", n_labels=5)
+        bar = dict(
+            title=f"{LABELS[frame.field]} [{UNITS[frame.field]}]",
+            color="black",
+            vertical=True,
+            position_x=0.9,
+            position_y=0.15,
+            height=0.7,
+            width=0.05,
+            fmt="%.4g",
+            n_labels=5,
+        )
         if frame.view == "particles":
             pts = np.column_stack([frame.points, np.zeros(len(frame.points))])
             cloud = pv.PolyData(pts)
             cloud["v"] = frame.values
-            pl.add_mesh(cloud, scalars="v", cmap="jet", clim=vrange, point_size=px,
-                        style="points", render_points_as_spheres=False, scalar_bar_args=bar)
+            pl.add_mesh(
+                cloud,
+                scalars="v",
+                cmap="jet",
+                clim=vrange,
+                point_size=px,
+                style="points",
+                render_points_as_spheres=False,
+                scalar_bar_args=bar,
+            )
         else:
             X, Y, F = frame.grid
             s = X[0, 1] - X[0, 0]
-            img = pv.ImageData(dimensions=(X.shape[1], X.shape[0], 1), spacing=(s, s, 1),
-                               origin=(X[0, 0], Y[0, 0], 0))
+            img = pv.ImageData(
+                dimensions=(X.shape[1], X.shape[0], 1),
+                spacing=(s, s, 1),
+                origin=(X[0, 0], Y[0, 0], 0),
+            )
             img["v"] = np.clip(F, *vrange).ravel()
-            pl.add_mesh(img, scalars="v", cmap="jet", clim=vrange, nan_opacity=0.0,
-                        scalar_bar_args=bar, n_colors=24)
+            pl.add_mesh(
+                img,
+                scalars="v",
+                cmap="jet",
+                clim=vrange,
+                nan_opacity=0.0,
+                scalar_bar_args=bar,
+                n_colors=24,
+            )
             finite = np.nan_to_num(F, nan=vrange[0] - 1e9).ravel()
             img["c"] = finite
             lines = img.contour(np.linspace(*vrange, 9)[1:-1], scalars="c")
@@ -185,8 +247,9 @@ class PyvistaRenderer:
         if len(frame.walls):
             wp = pv.PolyData(np.column_stack([frame.walls, np.zeros(len(frame.walls))]))
             pl.add_mesh(wp, color="grey", point_size=px, style="points")
-        pl.add_text(f"{title}    t = {frame.t:.3f} s", position="upper_left", font_size=10,
-                    color="black")
+        pl.add_text(
+            f"{title}    t = {frame.t:.3f} s", position="upper_left", font_size=10, color="black"
+        )
         pl.camera_position = "xy"
         pl.enable_parallel_projection()
         cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
@@ -212,8 +275,11 @@ def pick_backend(name: str, size):
     except Exception as exc:
         if name == "pyvista":
             raise ViewerError(f"--backend pyvista: cannot render offscreen ({exc})") from None
-        print(f"viewer: pyvista/VTK offscreen rendering unavailable ({type(exc).__name__});"
-              " using matplotlib", file=sys.stderr)
+        print(
+            f"viewer: pyvista/VTK offscreen rendering unavailable ({type(exc).__name__});"
+            " using matplotlib",
+            file=sys.stderr,
+        )
         return None
 
 
@@ -233,7 +299,9 @@ def frame_size(window, size):
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m viewer.render", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(
+        prog="python -m viewer.render", description=__doc__.splitlines()[0]
+    )
     ap.add_argument("run_dir")
     ap.add_argument("--field", default="pressure", help="|".join(FIELDS))
     ap.add_argument("--view", default="contour", choices=("contour", "particles"))
@@ -242,8 +310,11 @@ def main(argv=None) -> int:
     ap.add_argument("--every", type=int, default=1, help="render every N-th snapshot")
     ap.add_argument("--hide-air", action="store_true", help="leave out air particles")
     ap.add_argument("--size", help="WxH pixels (default: 1400 wide, height from the window)")
-    ap.add_argument("--spacing", type=float, help="contour grid spacing [m] (default: dx/2, or"
-                    " coarser to match the image's pixels)")
+    ap.add_argument(
+        "--spacing",
+        type=float,
+        help="contour grid spacing [m] (default: dx/2, or coarser to match the image's pixels)",
+    )
     ap.add_argument("--backend", default="auto", choices=("auto", "pyvista", "matplotlib"))
     ap.add_argument("--out", help="frame folder (default RUN_DIR/frames)")
     args = ap.parse_args(argv)
@@ -279,12 +350,23 @@ def render(args) -> list[Path]:
     if None in vrange:  # one fixed range for the whole series, from a few snapshots
         lo, hi = [], []
         for t, f in frames_for_range:
-            a, b = Frame(run.read(f), t, args.field, args.view, dx, window, args.hide_air,
-                         args.spacing, size[0]).data_range()
+            a, b = Frame(
+                run.read(f),
+                t,
+                args.field,
+                args.view,
+                dx,
+                window,
+                args.hide_air,
+                args.spacing,
+                size[0],
+            ).data_range()
             lo.append(a)
             hi.append(b)
-        vrange = [given[0] if given[0] is not None else min(lo),
-                  given[1] if given[1] is not None else max(hi)]
+        vrange = [
+            given[0] if given[0] is not None else min(lo),
+            given[1] if given[1] is not None else max(hi),
+        ]
     if vrange[1] <= vrange[0]:
         vrange[1] = vrange[0] + 1.0
     choice = args.backend
@@ -295,8 +377,17 @@ def render(args) -> list[Path]:
     t0 = time.perf_counter()
     try:
         for k, (t, f) in enumerate(snaps):
-            frame = Frame(run.read(f), t, args.field, args.view, dx, window, args.hide_air,
-                          args.spacing, size[0])
+            frame = Frame(
+                run.read(f),
+                t,
+                args.field,
+                args.view,
+                dx,
+                window,
+                args.hide_air,
+                args.spacing,
+                size[0],
+            )
             path = out / f"{args.field}_{args.view}_{k:05d}.png"
             if backend is None:
                 draw_matplotlib(frame, path, size, vrange, run.name, "z" if run.dim == 3 else "y")
@@ -304,8 +395,13 @@ def render(args) -> list[Path]:
                 backend.draw(frame, path, vrange, run.name)
             written.append(path)
             per = (time.perf_counter() - t0) / (k + 1)
-            print(f"\rframe {k + 1}/{len(snaps)}  {per:.2f} s/frame  ETA"
-                  f" {per * (len(snaps) - k - 1):.0f} s", end="", file=sys.stderr, flush=True)
+            print(
+                f"\rframe {k + 1}/{len(snaps)}  {per:.2f} s/frame  ETA"
+                f" {per * (len(snaps) - k - 1):.0f} s",
+                end="",
+                file=sys.stderr,
+                flush=True,
+            )
         print(file=sys.stderr)
     finally:
         if backend is not None:

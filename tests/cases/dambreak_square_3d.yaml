@@ -22,5 +22,5 @@ output:
   snapshot_interval: 0.515
 probes:
   front:
-    - {name: front, bottom: 0.0, origin: 0.0}                     # the issue's probe: 8 neighbours
+    - {name: front, bottom: 0.0, origin: 0.0}                     # the 2D case's probe: 8 neighbours
     - {name: lead, bottom: 0.0, origin: 0.0, min_neighbours: 0}   # the leading particle

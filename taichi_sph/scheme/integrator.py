@@ -1,26 +1,23 @@
-"""Classical four-stage Runge-Kutta on (rho, u, r*) (NUMERICS 7) and the time-step rule (eq. 10).
+"""Classical four-stage Runge-Kutta on (rho, u, r*) (numerics §7) and the time-step rule (eq. 10).
 
-  k1 = f(y0), k2 = f(y0 + dt/2 k1), k3 = f(y0 + dt/2 k2), k4 = f(y0 + dt k3)
-  y1 = y0 + dt/6 (k1 + 2 k2 + 2 k3 + k4)
+k1 = f(y0), k2 = f(y0 + dt/2 k1), k3 = f(y0 + dt/2 k2), k4 = f(y0 + dt k3)
+y1 = y0 + dt/6 (k1 + 2 k2 + 2 k3 + k4)
 """
 
 import math
 
 import taichi as ti
 
-from .particles import FLUID, Particles
+from taichi_sph.scheme.particles import FLUID, Particles
 
 STAGE_TIME = (0.0, 0.5, 0.5, 1.0)  # stage time offsets in units of dt
 
 
-def time_step(*, cfl: float, h: float, c_max: float, alpha: float, c_alpha: float, dim: int,
-              acc_max: float) -> float:
-    """dt = CFL h / c (eq. 10), with the viscous (0.125 h^2/nu) and body-force
-    (0.25 sqrt(h/|a|)) safeguards; nu = alpha h c / (2(d + 2)) for the artificial viscosity."""
-    dt = cfl * h / c_max
-    nu = alpha * h * c_alpha / (2.0 * (dim + 2))
-    if nu > 0.0:
-        dt = min(dt, 0.125 * h * h / nu)
+def time_step(limits: dict, h: float, acc_max: float) -> float:
+    """dt = the smallest of the case's fixed limits (CFL h / c, eq. 10, and the viscous
+    0.125 h^2/nu; Case.dt_limits) and the body-force limit 0.25 sqrt(h/|a|_max) of the last
+    step's largest acceleration (numerics §7)."""
+    dt = min(limits.values())
     if acc_max > 0.0 and math.isfinite(acc_max):
         dt = min(dt, 0.25 * math.sqrt(h / acc_max))
     return dt
@@ -58,7 +55,9 @@ class RK4:
                 self.ps.acc_vel[i] += w * self.ps.dvel[i]
                 self.ps.acc_rho[i] += w * self.ps.drho[i]
                 if s < 3:
-                    self.ps.pos[i] = self.ps.pos_step[i] + frac * dt * ti.cast(self.ps.vel[i], ti.f64)
+                    self.ps.pos[i] = self.ps.pos_step[i] + frac * dt * ti.cast(
+                        self.ps.vel[i], ti.f64
+                    )
                     self.ps.vel[i] = self.ps.vel_step[i] + frac * dt * self.ps.dvel[i]
                     self.ps.rho[i] = self.ps.rho_step[i] + frac * dt * self.ps.drho[i]
                 else:

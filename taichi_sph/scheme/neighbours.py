@@ -15,7 +15,7 @@ import math
 import numpy as np
 import taichi as ti
 
-from .particles import ESCAPED, FLUID, PERSISTENT, Particles, bucket
+from taichi_sph.scheme.particles import ESCAPED, FLUID, PERSISTENT, Particles, bucket
 
 SCAN_BLOCK = 1024
 
@@ -57,8 +57,7 @@ class CellGrid:
         self.ncell[None] = self.n_cells
         # scratch copies for reordering, one per persistent field
         self._tmp = {name: self._like(getattr(particles, name)) for name in PERSISTENT}
-        # rows of cells along x, (2 reach + 1)^(d-1) contiguous ranges: loops run over them as
-        #   for ro in range(n_outer): for ri in ti.static(range(n_inner)): row_span(c, ro, ri)
+        # rows of cells along x, (2 reach + 1)^(d-1) contiguous ranges (for_each_neighbour):
         # ri (the vertical offset) unrolled, ro (3D: the y offset) a runtime loop, so a 3D kernel
         # holds 5 copies of its neighbour-loop body, not 25 (compile time); in 2D n_outer = 1
         self.n_inner = 2 * reach + 1
@@ -115,6 +114,25 @@ class CellGrid:
         return lo, hi
 
     @ti.func
+    def for_each_neighbour(self, i, x, radius2, task: ti.template(), acc: ti.template()):
+        """The one neighbour loop (numerics §12): task(j, r_ji, d2, acc) for every particle
+        j != i with d2 = |r_j - x|^2 < radius2, r_ji = r_j - x in the store's precision. i is
+        the particle at x (-1 for a probe point); acc is the caller's struct, read and
+        accumulated by the task. The vertical row offset is unrolled, the 3D spanwise one a
+        runtime loop."""
+        c = self.cell_coords(x)
+        for ro in range(self.n_outer):
+            for ri in ti.static(range(self.n_inner)):
+                lo, hi = self.row_span(c, ro, ri)
+                for k in range(lo, hi):
+                    j = self.ids[k]
+                    if j != i:
+                        r_ji = ti.cast(self.ps.pos[j] - x, self.ps.real)
+                        d2 = r_ji.dot(r_ji)
+                        if d2 < radius2:
+                            task(j, r_ji, d2, acc)
+
+    @ti.func
     def fluid_nearby(self, c):
         """Whether any fluid particle lies in the (2 reach + 1)^d cells around cell c (every
         fluid neighbour within 2h does)."""
@@ -128,58 +146,70 @@ class CellGrid:
         return found
 
     # ------------------------------------------------------------------ kernels
+    @ti.func
+    def _place(self, i, remove_escaped):
+        """(cell, sub-cell) of particle i. Escaped particles go to the extra cell nc; a fluid
+        particle outside the grid becomes ESCAPED there with remove_escaped, else it (or any
+        non-finite particle) is reported in `bad`."""
+        nc, d = self.ncell[None], self.dims[None]
+        x = self.ps.pos[i]
+        rel = (x - self.lo[None]) * self.inv_cs[None]
+        inside = True
+        finite = True
+        for a in ti.static(range(self.dim)):
+            # (also false for NaN)
+            if not (rel[a] >= ti.static(self.reach) and rel[a] < d[a] - ti.static(self.reach)):
+                inside = False
+            if not (ti.abs(x[a]) < 1e30):
+                finite = False
+        if self.ps.kind[i] == FLUID:
+            for a in ti.static(range(self.dim)):
+                if not (ti.abs(self.ps.vel[i][a]) < 1e30):
+                    finite = False
+            if not (ti.abs(self.ps.rho[i]) < 1e30):
+                finite = False
+        c = 0
+        s = 0
+        if self.ps.kind[i] == ESCAPED:
+            c = nc
+        elif inside and finite:
+            ci = ti.cast(ti.floor(rel), ti.i32)
+            c = self.flat(ci)
+            for a in ti.static(range(self.dim)):
+                if rel[a] - ci[a] >= 0.5:
+                    s += 1 << a
+        elif finite and remove_escaped != 0 and self.ps.kind[i] == FLUID:
+            self.ps.kind[i] = ESCAPED
+            c = nc
+            ti.atomic_add(self.escaped[None], 1)
+            ti.atomic_max(self.escaped_last[None], i)
+        else:
+            ti.atomic_max(self.bad[None], i)
+        return c, s
+
     @ti.kernel
     def _bin(self, remove_escaped: ti.i32):
-        n = self.ps.n[None]
+        """Cell, sub-cell and per-cell counts (all particles, fluid) of every particle."""
         nc = self.ncell[None]
-        d = self.dims[None]
         self.bad[None] = -1
         self.escaped[None] = 0
         self.escaped_last[None] = -1
         for c in range(nc + 2):
             self.cursor[c] = 0
             self.fluid_count[c] = 0
-        for i in range(n):
-            x = self.ps.pos[i]
-            rel = (x - self.lo[None]) * self.inv_cs[None]
-            inside = True
-            finite = True
-            for a in ti.static(range(self.dim)):
-                if not (rel[a] >= ti.static(self.reach) and rel[a] < d[a] - ti.static(self.reach)):
-                    # (also false for NaN)
-                    inside = False
-                if not (ti.abs(x[a]) < 1e30):
-                    finite = False
-            if self.ps.kind[i] == FLUID:
-                for a in ti.static(range(self.dim)):
-                    if not (ti.abs(self.ps.vel[i][a]) < 1e30):
-                        finite = False
-                if not (ti.abs(self.ps.rho[i]) < 1e30):
-                    finite = False
-            c = 0
-            s = 0
-            if self.ps.kind[i] == ESCAPED:
-                c = nc
-            elif inside and finite:
-                ci = ti.cast(ti.floor(rel), ti.i32)
-                c = self.flat(ci)
-                for a in ti.static(range(self.dim)):
-                    if rel[a] - ci[a] >= 0.5:
-                        s += 1 << a
-            elif finite and remove_escaped != 0 and self.ps.kind[i] == FLUID:
-                self.ps.kind[i] = ESCAPED
-                c = nc
-                ti.atomic_add(self.escaped[None], 1)
-                ti.atomic_max(self.escaped_last[None], i)
-            else:
-                ti.atomic_max(self.bad[None], i)
+        for i in range(self.ps.n[None]):
+            c, s = self._place(i, remove_escaped)
             self.cell[i] = c
             self.sub[i] = s
             ti.atomic_add(self.cursor[c], 1)
             if self.ps.kind[i] == FLUID:
                 ti.atomic_add(self.fluid_count[c], 1)
-        # exclusive prefix sum of the counts: per block, over blocks, then offsets
-        # (cells 0..nc, the last one holding escaped particles; start[nc + 1] = n)
+
+    @ti.kernel
+    def _prefix_sum(self):
+        """start = exclusive prefix sum of the counts: per block, over blocks, then offsets
+        (cells 0..nc, the last one holding escaped particles; start[nc + 1] = n)."""
+        nc = self.ncell[None]
         nb = (nc + 1 + SCAN_BLOCK) // SCAN_BLOCK
         for b in range(nb):
             acc = 0
@@ -190,7 +220,7 @@ class CellGrid:
                     acc += self.cursor[c]
             self.block_sum[b] = acc
         ti.loop_config(serialize=True)
-        for b in range(1):
+        for _ in range(1):  # one serial pass over the block sums
             acc = 0
             for k in range(nb):
                 v = self.block_sum[k]
@@ -199,11 +229,15 @@ class CellGrid:
         for c in range(nc + 2):
             self.start[c] += self.block_sum[c // SCAN_BLOCK]
             self.cursor[c] = self.start[c]
+
+    @ti.kernel
+    def _sort(self):
+        """ids: particles by cell, then inside each cell (the escaped one too) by (sub-cell,
+        index), an order that does not depend on thread scheduling."""
+        n, nc = self.ps.n[None], self.ncell[None]
         for i in range(n):
             k = ti.atomic_add(self.cursor[self.cell[i]], 1)
             self.ids[k] = i
-        # deterministic order inside each cell (the escaped one too): insertion sort by
-        # (sub-cell, index)
         for c in range(nc + 1):
             a, b = self.start[c], self.start[c + 1]
             for k in range(a + 1, b):
@@ -233,6 +267,8 @@ class CellGrid:
         or carries a non-finite value. With remove_escaped, a fluid particle with finite values
         that is outside the grid becomes ESCAPED instead (counted in `escaped`)."""
         self._bin(int(remove_escaped))
+        self._prefix_sum()
+        self._sort()
         return int(self.bad[None])
 
     def reorder(self) -> None:

@@ -6,7 +6,7 @@ Closing the window stops the view, not the run."""
 import numpy as np
 import taichi as ti
 
-from .particles import FLUID, Particles
+from taichi_sph.scheme.particles import FLUID, Particles
 
 
 @ti.data_oriented
@@ -35,8 +35,9 @@ class LiveView:
     def _fill(self, ox: ti.f64, oy: ti.f64, scale: ti.f64, p_range: ti.f64, aspect: ti.f64):
         for i in range(self.ps.n[None]):
             x = self.ps.pos[i]
-            self.xy[i] = ti.Vector([(x[0] - ox) * scale,
-                                    (x[self.ps.dim - 1] - oy) * scale * aspect])
+            self.xy[i] = ti.Vector(
+                [(x[0] - ox) * scale, (x[self.ps.dim - 1] - oy) * scale * aspect]
+            )
             c = ti.Vector([0.55, 0.55, 0.55])
             if self.ps.kind[i] == FLUID:  # blue -> green -> red over [0, p_range]
                 s = ti.min(ti.max(self.ps.p[i] / p_range, 0.0), 1.0)

@@ -3,7 +3,7 @@
 
 import taichi as ti
 
-from . import kernel as K
+from taichi_sph.scheme import kernel as K
 
 
 @ti.data_oriented
@@ -18,8 +18,24 @@ class SchemeParams:
         self.shift_n = f(ti.i32)
         self.lambda_surface, self.lambda_interior, self.lambda_splash = f(), f(), f()
 
-    def set(self, *, dim, dx, h, gravity, delta, alpha, tic, shift_prefactor, shift_R, shift_n,
-            shift_cap, lambda_surface, lambda_interior, lambda_splash) -> None:
+    def set(
+        self,
+        *,
+        dim,
+        dx,
+        h,
+        gravity,
+        delta,
+        alpha,
+        tic,
+        shift_prefactor,
+        shift_R,
+        shift_n,
+        shift_cap,
+        lambda_surface,
+        lambda_interior,
+        lambda_splash,
+    ) -> None:
         self.dx[None], self.h[None] = dx, h
         self.a_d[None] = K.normalisation(dim, h)
         self.w_dx[None] = float(K.w_numpy(dx, h, dim))

@@ -1,4 +1,5 @@
-"""Tait equation of state per phase (paper eq. 4): p = B[(rho/rho0)^gamma - 1], B = c0^2 rho0/gamma."""
+"""Tait equation of state per phase (paper eq. 4; numerics §2):
+p = B[(rho/rho0)^gamma - 1], B = c0^2 rho0/gamma."""
 
 import numpy as np
 import taichi as ti
@@ -26,5 +27,5 @@ def pressure(rho, rho0, b, gamma):
 
 @ti.func
 def density(p, rho0, b, gamma):
-    """Inverse of eq. 4 (ghost density seen by a phase, NUMERICS 8); clamped against p < -B."""
+    """Inverse of eq. 4 (ghost density seen by a phase, numerics §8); clamped against p < -B."""
     return rho0 * ti.pow(ti.max(1.0 + p / b, 1e-6), 1.0 / gamma)

@@ -4,6 +4,7 @@ Whole files are written to a temporary name and renamed into place, so a killed 
 a half-written snapshot, index or checkpoint. Probe CSVs grow one whole line per write; on resume
 they are cut back to the checkpoint's time (and any torn last line is dropped).
 """
+
 from __future__ import annotations
 
 import json
@@ -12,6 +13,8 @@ import shutil
 from pathlib import Path
 
 import numpy as np
+
+from taichi_sph.output.rundir import UNITS_PREFIX
 
 SNAPSHOT_FIELDS = ("pressure", "velocity", "density", "phase", "kind", "free_surface")
 
@@ -35,14 +38,17 @@ def _jsonable(o):
 
 
 class ProbeCSV:
-    """One probe family: first column time [s], then one column per probe."""
+    """One probe family: a `# units:` comment line (one unit per column), then the header row
+    (time, then one column per probe), then one row per sample."""
 
-    def __init__(self, path: Path, columns: list[str]):
+    def __init__(self, path: Path, columns: list[str], units: list[str] | None = None):
         self.path = path
         self.columns = ["time"] + list(columns)
+        units = ["s"] + list(units if units is not None else ["-"] * len(columns))
         new = not path.exists() or path.stat().st_size == 0
         self._fh = open(path, "a", buffering=1)
         if new:
+            self._fh.write(f"{UNITS_PREFIX} {', '.join(units)}\n")
             self._fh.write(",".join(self.columns) + "\n")
 
     def write(self, t: float, values) -> None:
@@ -54,12 +60,16 @@ class ProbeCSV:
 
 
 def truncate_csv(path: Path, t_keep: float) -> None:
-    """Keep the header and the rows with time < t_keep (drops a torn last line)."""
+    """Keep the comment lines, the header and the rows with time < t_keep (drops a torn last
+    line)."""
     if not path.exists():
         return
     lines = path.read_text().splitlines(keepends=True)
-    keep = lines[:1]
-    for line in lines[1:]:
+    n_head = 0
+    while n_head < len(lines) and lines[n_head].startswith("#"):
+        n_head += 1
+    keep = lines[: n_head + 1]
+    for line in lines[n_head + 1 :]:
         if not line.endswith("\n"):
             break
         try:
@@ -81,10 +91,15 @@ def write_vtu(path: Path, fields: dict, dim: int) -> None:
     pts[:, :dim] = pos
     vel = np.zeros((n, 3))
     vel[:, :dim] = fields["vel"]
-    data = {"pressure": fields["p"].astype(np.float64), "velocity": vel,
-            "density": fields["rho"].astype(np.float64), "phase": fields["phase"].astype(np.int32),
-            "kind": fields["kind"].astype(np.int32), "free_surface": fields["fs"].astype(np.int32),
-            "id": fields["pid"].astype(np.int32)}
+    data = {
+        "pressure": fields["p"].astype(np.float64),
+        "velocity": vel,
+        "density": fields["rho"].astype(np.float64),
+        "phase": fields["phase"].astype(np.int32),
+        "kind": fields["kind"].astype(np.int32),
+        "free_surface": fields["fs"].astype(np.int32),
+        "id": fields["pid"].astype(np.int32),
+    }
     mesh = meshio.Mesh(pts, [("vertex", np.arange(n).reshape(-1, 1))], point_data=data)
     tmp = path.with_name(path.name + ".tmp")
     meshio.write(tmp, mesh, file_format="vtu")
@@ -92,10 +107,14 @@ def write_vtu(path: Path, fields: dict, dim: int) -> None:
 
 
 def write_pvd(path: Path, entries: list[tuple[float, str]]) -> None:
-    rows = "\n".join(f'    <DataSet timestep="{t:.9g}" group="" part="0" file="{f}"/>'
-                     for t, f in entries)
-    atomic_write_text(path, '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n'
-                      f"  <Collection>\n{rows}\n  </Collection>\n</VTKFile>\n")
+    rows = "\n".join(
+        f'    <DataSet timestep="{t:.9g}" group="" part="0" file="{f}"/>' for t, f in entries
+    )
+    atomic_write_text(
+        path,
+        '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n'
+        f"  <Collection>\n{rows}\n  </Collection>\n</VTKFile>\n",
+    )
 
 
 def save_checkpoint(directory: Path, step: int, arrays: dict, meta: dict, keep: int = 2) -> Path:

@@ -1,18 +1,18 @@
-"""Free-surface detection and normals (NUMERICS 4, Marrone et al. 2010).
+"""Free-surface detection and normals (numerics §4, Marrone et al. 2010).
 
 lambda_i is the smallest eigenvalue of M_i = sum_j r_ji (x) grad_i W_ij V_j (same phase + ghosts);
 lambda <= 0.2 is free surface, lambda > 0.75 interior, in between the scan test decides.
 Scan test (Marrone 2010): i is free surface unless a neighbour j lies in the cone above it,
   |r_ji| >= sqrt(2) h and |r_j - T| < h,  or  |r_ji| < sqrt(2) h and |n.r_jT| + |tau.r_jT| < h,
-with T = r_i + h n_i; in 3D |tau.r_jT| is the length of r_jT's part normal to n. (NUMERICS.md
-writes r_ji in the second test; Marrone's paper uses r_jT, as here: with r_ji any close neighbour
+with T = r_i + h n_i; in 3D |tau.r_jT| is the length of r_jT's part normal to n. (docs/numerics.md
+§4 says why: Marrone's paper uses r_jT in the second test, as here: with r_ji any close neighbour
 in any direction would veto the free surface.)
 """
 
 import taichi as ti
 
-from .neighbours import CellGrid
-from .particles import FLUID, Particles
+from taichi_sph.scheme.neighbours import CellGrid
+from taichi_sph.scheme.particles import FLUID, OTHER_PHASE, Particles
 
 
 @ti.func
@@ -42,6 +42,29 @@ def unit_normal(nu):
 class FreeSurface:
     def __init__(self, particles: Particles, grid: CellGrid, params):
         self.ps, self.grid, self.prm = particles, grid, params
+        vec = ti.types.vector(particles.dim, particles.real)
+        self.ScanState = ti.types.struct(
+            fs=ti.i32, phase=ti.i32, n=vec, tau=vec, target=ti.types.vector(particles.dim, ti.f64)
+        )
+
+    @ti.func
+    def scan_pair(self, j, r_ji, d2, acc: ti.template()):
+        """Marrone's cone test for one neighbour of the own phase or a ghost (numerics §4)."""
+        h = self.prm.h[None]
+        if self.ps.pair_kind(acc.phase, j) != OTHER_PHASE:
+            r_jt = ti.cast(self.ps.pos[j] - acc.target, self.ps.real)
+            d = ti.sqrt(d2)
+            n = acc.n
+            if d >= ti.sqrt(2.0) * h:
+                if r_jt.norm() < h:
+                    acc.fs = 0
+            elif ti.static(self.ps.dim == 2):
+                if ti.abs(n.dot(r_jt)) + ti.abs(acc.tau.dot(r_jt)) < h:
+                    acc.fs = 0
+            else:  # the same test about the axis n in 3D
+                nt = n.dot(r_jt)
+                if ti.abs(nt) + (r_jt - nt * n).norm() < h:
+                    acc.fs = 0
 
     @ti.kernel
     def scan(self):
@@ -55,32 +78,17 @@ class FreeSurface:
                 if lam <= lam_s:
                     fs = 1
                 elif lam <= lam_i:
-                    fs = 1
                     n = self.ps.normal[i]
                     tau = ti.Vector.zero(self.ps.real, self.ps.dim)
                     tau[0], tau[1] = -n[1], n[0]
                     xi = self.ps.pos[i]
-                    target = xi + ti.cast(h * n, ti.f64)
-                    ci = self.grid.cell_coords(xi)
-                    for ro in range(self.grid.n_outer):
-                        for ri in ti.static(range(self.grid.n_inner)):
-                            lo, hi = self.grid.row_span(ci, ro, ri)
-                            for k in range(lo, hi):
-                                j = self.grid.ids[k]
-                                same = self.ps.kind[j] != FLUID or self.ps.phase[j] == self.ps.phase[i]
-                                if j != i and same:
-                                    r_ji = ti.cast(self.ps.pos[j] - xi, self.ps.real)
-                                    r_jt = ti.cast(self.ps.pos[j] - target, self.ps.real)
-                                    d = r_ji.norm()
-                                    if d < 2.0 * h:
-                                        if d >= ti.sqrt(2.0) * h:
-                                            if r_jt.norm() < h:
-                                                fs = 0
-                                        elif ti.static(self.ps.dim == 2):
-                                            if ti.abs(n.dot(r_jt)) + ti.abs(tau.dot(r_jt)) < h:
-                                                fs = 0
-                                        else:  # the same test about the axis n in 3D
-                                            nt = n.dot(r_jt)
-                                            if ti.abs(nt) + (r_jt - nt * n).norm() < h:
-                                                fs = 0
+                    acc = self.ScanState(
+                        fs=1,
+                        phase=self.ps.phase[i],
+                        n=n,
+                        tau=tau,
+                        target=xi + ti.cast(h * n, ti.f64),
+                    )
+                    self.grid.for_each_neighbour(i, xi, 4.0 * h * h, self.scan_pair, acc)
+                    fs = acc.fs
                 self.ps.fs[i] = fs

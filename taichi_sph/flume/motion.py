@@ -3,6 +3,7 @@
 Plain numpy. Any object with `state(t) -> (d, v, a)` and `is_fixed` can drive a body; the wave
 maker's paddle motions implement the same interface.
 """
+
 from __future__ import annotations
 
 import math
@@ -40,16 +41,16 @@ class Sine:
         if t <= 0.0:
             return 0.0, 0.0, 0.0
         s = t / self.ramp  # quintic smoothstep: r, r', r'' continuous at both ends
-        r = s ** 3 * (10 - 15 * s + 6 * s * s)
+        r = s**3 * (10 - 15 * s + 6 * s * s)
         dr = 30 * s * s * (1 - s) ** 2 / self.ramp
-        ddr = 60 * s * (1 - s) * (1 - 2 * s) / self.ramp ** 2
+        ddr = 60 * s * (1 - s) * (1 - 2 * s) / self.ramp**2
         return r, dr, ddr
 
     def state(self, t: float):
         r, dr, ddr = self._ramp(t)
         arg = self.w * t + self.phi
         s, c = math.sin(arg), math.cos(arg)
-        f, df, ddf = s, self.w * c, -self.w ** 2 * s
+        f, df, ddf = s, self.w * c, -(self.w**2) * s
         d = self.A * (r * f - (0.0 if self.ramp > 0 else math.sin(self.phi)))
         v = self.A * (dr * f + r * df)
         a = self.A * (ddr * f + 2 * dr * df + r * ddf)

@@ -1,4 +1,4 @@
-"""Damping regions (NUMERICS 6): rectangles that raise alpha (and optionally delta).
+"""Damping regions (numerics §6): rectangles that raise alpha (and optionally delta).
 
 One mechanism for the downstream wave absorber (length 2 lambda, alpha = 0.6, paper 2.3) and the
 sponge layer under the deck. Inside a region a particle uses
@@ -6,7 +6,7 @@ sponge layer under the deck. Inside a region a particle uses
 with s = 1, or, with a ramp, a smoothstep of the distance from the edge the ramp starts at over
 `ramp_length` (a sudden jump of alpha reflects waves). Overlapping regions take the largest.
 A region may give a kinematic viscosity `nu` [m^2/s] instead of alpha: the artificial viscosity
-is nu = alpha h c0 / (2 (d + 2)) (NUMERICS 2), so a fixed alpha damps half as much at twice the
+is nu = alpha h c0 / (2 (d + 2)) (numerics §2), so a fixed alpha damps half as much at twice the
 resolution, while a fixed nu absorbs the same waves at every resolution.
 """
 
@@ -17,7 +17,7 @@ RAMPS = {"none": (-1, 1.0), "+x": (0, 1.0), "-x": (0, -1.0), "+y": (1, 1.0), "-y
 
 
 def kinematic_viscosity(alpha: float, h: float, c0: float, dim: int) -> float:
-    """nu = alpha h c0 / (2 (d + 2)) of the artificial viscosity term (NUMERICS 2)."""
+    """nu = alpha h c0 / (2 (d + 2)) of the artificial viscosity term (numerics §2)."""
     return alpha * h * c0 / (2.0 * (dim + 2))
 
 
@@ -30,16 +30,14 @@ def region_alpha(region: dict, dim: int, h: float, c0: float) -> float:
 
 @ti.data_oriented
 class DampingRegions:
-    def __init__(self, dim: int, real, regions: list[dict], alpha: float, delta: float,
-                 h: float, c0: float):
-        regions = [dict(r, alpha=region_alpha(r, dim, h, c0)) for r in regions]
+    def __init__(self, dim: int, real, regions: list[dict], alpha: float, delta: float):
+        """regions: the case's absorbers with `alpha` resolved (Case.absorbers)."""
         self.dim, self.count = dim, len(regions)
         n = max(1, self.count)
         self.lo = ti.Vector.field(dim, ti.f64, n)
         self.hi = ti.Vector.field(dim, ti.f64, n)
         self.coef = ti.Vector.field(4, real, n)  # alpha_r, delta_r, ramp sign, ramp length
         self.axis = ti.field(ti.i32, n)
-        self.alpha_max = max([alpha] + [r["alpha"] for r in regions])
         if not self.count:
             return
         lo = np.array([r["box"][:dim] for r in regions], float)

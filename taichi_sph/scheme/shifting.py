@@ -1,4 +1,4 @@
-"""delta+ particle shifting (paper eq. 1, last line; NUMERICS 5).
+"""delta+ particle shifting (paper eq. 1, last line; numerics §5).
 
   dr_i = -CFL Ma h^2 sum_j [2 + 2R (W_ij/W(dx))^n] grad_i W_ij V_j
 The sum is taken in the last RK stage's right-hand-side pass (same phase + ghosts, so walls push
@@ -17,7 +17,7 @@ over t sqrt(g/H) = 20, with this rule by < 0.5 %.
 
 import taichi as ti
 
-from .particles import FLUID, Particles
+from taichi_sph.scheme.particles import FLUID, Particles
 
 
 @ti.func

@@ -2,7 +2,7 @@
 
 Fields are allocated once at a capacity (rounded up to a power of two so that cases of similar
 size share Taichi's compiled kernels); kernels take the active count `n` from a 0-d field.
-Positions are always float64 (NUMERICS 7); every other float field uses the run's precision.
+Positions are always float64 (numerics §7); every other float field uses the run's precision.
 """
 
 import numpy as np
@@ -15,6 +15,10 @@ WATER = 0
 AIR = 1
 N_PHASES = 2
 MAX_BODIES = 32
+# the kind of a pair (i fluid, j any) within the support (numerics §1)
+SAME_PHASE = 0
+OTHER_PHASE = 1
+GHOST = 2
 
 
 def bucket(n: int, minimum: int = 1024) -> int:
@@ -53,7 +57,7 @@ class Particles:
         self.pid = ti.field(ti.i32, cap)  # original index, stable across reordering
         # derived each stage
         self.p = ti.field(real, cap)
-        self.L = mat.field(shape=cap)  # renormalisation matrix (NUMERICS 2)
+        self.L = mat.field(shape=cap)  # renormalisation matrix (numerics §2)
         self.grad_rho = vec.field(shape=cap)  # <grad rho>^L
         self.normal = vec.field(shape=cap)
         self.lam = ti.field(real, cap)
@@ -69,7 +73,7 @@ class Particles:
         self.acc_pos = vec64.field(shape=cap)
         self.acc_vel = vec.field(shape=cap)
         self.acc_rho = ti.field(real, cap)
-        # per-phase constants (eq. 4) and per-body kinematics (NUMERICS 8)
+        # per-phase constants (eq. 4) and per-body kinematics (numerics §8)
         self.rho0 = ti.field(real, N_PHASES)
         self.gamma = ti.field(real, N_PHASES)
         self.c0 = ti.field(real, N_PHASES)
@@ -77,6 +81,17 @@ class Particles:
         self.body_disp = vec64.field(shape=MAX_BODIES)
         self.body_vel = vec.field(shape=MAX_BODIES)
         self.body_acc = vec.field(shape=MAX_BODIES)
+
+    @ti.func
+    def pair_kind(self, phase_i, j):
+        """SAME_PHASE, OTHER_PHASE or GHOST: what neighbour j is to a fluid particle of
+        phase_i (numerics §1; every pair rule of the scheme is stated per kind)."""
+        res = GHOST
+        if self.kind[j] == FLUID:
+            res = OTHER_PHASE
+            if self.phase[j] == phase_i:
+                res = SAME_PHASE
+        return res
 
     def count(self) -> int:
         return int(self.n[None])
@@ -100,9 +115,10 @@ class Particles:
         n = self.count()
         return {name: getattr(self, name).to_numpy()[:n] for name in names}
 
-    def set_phase_constants(self, table: list[dict]) -> None:
-        for k, ph in enumerate(table):
-            self.rho0[k] = ph["rho0"]
-            self.gamma[k] = ph["gamma"]
-            self.c0[k] = ph["c0"]
-            self.B[k] = ph["c0"] ** 2 * ph["rho0"] / ph["gamma"]
+    def set_phase_constants(self, phases: list) -> None:
+        """rho0, gamma, c0 and B of each phase (setup.case.Phase, numerics §2)."""
+        for k, ph in enumerate(phases):
+            self.rho0[k] = ph.rho0
+            self.gamma[k] = ph.gamma
+            self.c0[k] = ph.c0
+            self.B[k] = ph.c0**2 * ph.rho0 / ph.gamma

@@ -1,4 +1,5 @@
 """Progress line: simulated time / end, steps, dt, particles, particle-steps per second, ETA."""
+
 from __future__ import annotations
 
 import sys
@@ -14,8 +15,9 @@ def _clock(seconds: float) -> str:
 
 
 class Progress:
-    def __init__(self, end_time: float, particles: int, interval: float = 2.0, quiet=False,
-                 stream=None):
+    def __init__(
+        self, end_time: float, particles: int, interval: float = 2.0, quiet=False, stream=None
+    ):
         self.end, self.n, self.interval, self.quiet = end_time, particles, interval, quiet
         self.stream = stream or sys.stderr
         self.tty = hasattr(self.stream, "isatty") and self.stream.isatty()
@@ -37,8 +39,10 @@ class Progress:
         eta = (self.end - t) / sim_rate if sim_rate > 0 else float("inf")
         self.last, self.last_steps, self.t_last = now, steps, t
         if not self.quiet:
-            line = (f"t = {t:9.4f} / {self.end:g} s  step {steps:8d}  dt {dt:.3e} s  "
-                    f"{self.n} particles  {self.rate:.3g} particle-steps/s  ETA {_clock(eta)}")
+            line = (
+                f"t = {t:9.4f} / {self.end:g} s  step {steps:8d}  dt {dt:.3e} s  "
+                f"{self.n} particles  {self.rate:.3g} particle-steps/s  ETA {_clock(eta)}"
+            )
             self.stream.write(("\r" + line) if self.tty else line + "\n")
             self.stream.flush()
 

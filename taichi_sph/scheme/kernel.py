@@ -1,4 +1,4 @@
-"""Wendland C2 kernel (NUMERICS 1): W(q) = a_d (1 - q/2)^4 (2q + 1), q = r/h, support 2h."""
+"""Wendland C2 kernel (numerics §1): W(q) = a_d (1 - q/2)^4 (2q + 1), q = r/h, support 2h."""
 
 import math
 
@@ -7,7 +7,7 @@ import taichi as ti
 
 def normalisation(dim: int, h: float) -> float:
     """a_d: 7/(4 pi h^2) in 2D, 21/(16 pi h^3) in 3D."""
-    return 7.0 / (4.0 * math.pi * h * h) if dim == 2 else 21.0 / (16.0 * math.pi * h ** 3)
+    return 7.0 / (4.0 * math.pi * h * h) if dim == 2 else 21.0 / (16.0 * math.pi * h**3)
 
 
 def w_numpy(r, h: float, dim: int):
@@ -20,7 +20,7 @@ def w_numpy(r, h: float, dim: int):
 
 @ti.func
 def w(r, h, a_d):
-    """W at distance r (NUMERICS 1)."""
+    """W at distance r (numerics §1)."""
     q = r / h
     res = 0.0
     if q < 2.0:

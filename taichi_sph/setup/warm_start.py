@@ -13,6 +13,7 @@ within dx/2 of a wall ghost of this case at the start time (a body placed into t
 
 Plain numpy (set-up only): reads the precursor's run.json and its VTK snapshot index.
 """
+
 from __future__ import annotations
 
 import json
@@ -22,8 +23,8 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .config import ConfigError
-from .particles import FLUID, WALL
+from taichi_sph.scheme.particles import FLUID, WALL
+from taichi_sph.setup.config import ConfigError
 
 MATCH_SECTIONS = ("resolution", "physics", "fluid", "wavemaker")
 MATCH_CASE_KEYS = ("dim", "reference_depth")
@@ -34,10 +35,13 @@ def snapshot_at(run_dir: Path, t: float) -> tuple[float, Path]:
     their nominal times): (its time, its file)."""
     pvd = run_dir / "snapshots.pvd"
     if not pvd.exists():
-        raise ConfigError(f"--start-from = {run_dir}: no snapshots.pvd there (a run directory "
-                          "is needed)")
-    entries = [(float(d.get("timestep")), run_dir / d.get("file"))
-               for d in ET.parse(pvd).getroot().iter("DataSet")]
+        raise ConfigError(
+            f"--start-from = {run_dir}: no snapshots.pvd there (a run directory is needed)"
+        )
+    entries = [
+        (float(d.get("timestep")), run_dir / d.get("file"))
+        for d in ET.parse(pvd).getroot().iter("DataSet")
+    ]
     if not entries:
         raise ConfigError(f"--start-from = {run_dir}: its snapshots.pvd lists no snapshot")
     return min(entries, key=lambda e: abs(e[0] - t))
@@ -61,15 +65,18 @@ def read_fluid(path: Path, dim: int) -> dict:
     m = meshio.read(path)
     d = m.point_data
     f = np.asarray(d["kind"]) == FLUID
-    return {"pos": np.asarray(m.points, np.float64)[f, :dim],
-            "vel": np.asarray(d["velocity"], np.float64)[f, :dim],
-            "rho": np.asarray(d["density"], np.float64)[f],
-            "phase": np.asarray(d["phase"]).astype(np.int32)[f],
-            "pid": np.asarray(d["id"]).astype(np.int64)[f]}
+    return {
+        "pos": np.asarray(m.points, np.float64)[f, :dim],
+        "vel": np.asarray(d["velocity"], np.float64)[f, :dim],
+        "rho": np.asarray(d["density"], np.float64)[f],
+        "phase": np.asarray(d["phase"]).astype(np.int32)[f],
+        "pid": np.asarray(d["id"]).astype(np.int64)[f],
+    }
 
 
-def warm_start(case, run_dir: Path, t: float) -> dict:
-    """Put the precursor's water at its snapshot nearest to t into case.arrays.
+def warm_start(case, cfg: dict, run_dir: Path, t: float) -> dict:
+    """Put the precursor's water at its snapshot nearest to t into case.arrays (cfg: the
+    case's validated config, compared with the precursor's).
 
     Fluid particle masses and ids are this case's own (same fluid blocks and resolution, so the
     same lattice); positions, velocities and densities are the precursor's. Returns what
@@ -79,21 +86,25 @@ def warm_start(case, run_dir: Path, t: float) -> dict:
     if not rj.exists():
         raise ConfigError(f"--start-from = {run_dir}: no run.json there")
     parent = json.loads(rj.read_text())["config"]
-    mine = {k: v for k, v in case.cfg.items() if not k.startswith("_")}
+    mine = {k: v for k, v in cfg.items() if not k.startswith("_")}
     bad = differences(parent, json.loads(json.dumps(mine, default=str)))
     if bad:
-        raise ConfigError(f"--start-from = {run_dir}: its water is not this case's; these "
-                          f"differ: {', '.join(bad)} (they must match; walls may only be "
-                          f"added)")
+        raise ConfigError(
+            f"--start-from = {run_dir}: its water is not this case's; these "
+            f"differ: {', '.join(bad)} (they must match; walls may only be "
+            f"added)"
+        )
     t_snap, path = snapshot_at(run_dir, t)
     water = read_fluid(path, case.dim)
     a = case.arrays
     fluid_rows = np.nonzero(a["kind"] == FLUID)[0]
     nf = len(fluid_rows)
     if len(water["pid"]) != nf or not np.array_equal(np.sort(water["pid"]), a["pid"][fluid_rows]):
-        raise ConfigError(f"--start-from = {run_dir}: its snapshot holds {len(water['pid'])} "
-                          f"fluid particles, this case {nf} (a wall of this case overlaps the "
-                          f"initial water?)")
+        raise ConfigError(
+            f"--start-from = {run_dir}: its snapshot holds {len(water['pid'])} "
+            f"fluid particles, this case {nf} (a wall of this case overlaps the "
+            f"initial water?)"
+        )
     ghosts = a["kind"] == WALL
     if ghosts.any():  # every wall where it is at t_snap
         gpos = a["pos_init"][ghosts].copy()
@@ -108,7 +119,8 @@ def warm_start(case, run_dir: Path, t: float) -> dict:
                 f"--start-at = {t}: {int(inside.sum())} fluid particles of {path.name} "
                 f"(t = {t_snap:.6g} s) lie within dx/2 of this case's walls, e.g. at "
                 f"{np.array2string(water['pos'][k], precision=4)}: start earlier, before the "
-                f"water reaches the new walls")
+                f"water reaches the new walls"
+            )
     rows = fluid_rows[np.searchsorted(a["pid"][fluid_rows], water["pid"])]
     for name in ("pos", "vel", "rho", "phase"):
         a[name][rows] = water[name]

@@ -1,0 +1,506 @@
+"""Probes: what a run measures, sampled at the start of a step (state at time t; numerics §10).
+
+Every family of probes/<name>.csv implements one protocol (`ProbeFamily`): its `name`, its
+`columns` and their `units`, its `schedule` and `sample(t)`. `probe_families(solver, case)` builds
+the list a run samples; a new family is a class here, a builder line there and its config keys.
+
+- pressure probes: Shepard interpolation of the fluid pressure, sum p_j W V_j / sum W V_j, at a
+  point or averaged over the sample points of a sensor face (a segment), like a real transducer;
+  a point with too little fluid in its support (sum W V < DRY_LIMIT) reads 0 (dry sensor);
+- velocity probes: Shepard interpolation of the water velocity at points (NaN where dry);
+- wave gauges: free-surface elevation above still water (see WaveGauges);
+- body forces: F_x, F_y per unit width on wall bodies marked `force: true` (see BodyForces);
+- green water: water volume per unit width in a box (above a deck), and region counts of fluid
+  and free-surface particles (voids in the water under a deck);
+- surge front: largest x + dx/2 of fluid particles in a band above the bottom that have at least
+  `min_neighbours` fluid neighbours (isolated droplets are ignored);
+- diagnostics (host side, at a coarser interval): volume, kinetic energy, momentum, angular
+  velocity about the centroid (L_z / I, whole fluid, and inside `void_radius`: the core),
+  free-surface counts and interior voids (free-surface particles inside `void_radius`).
+"""
+
+import numpy as np
+import taichi as ti
+
+from taichi_sph.scheme import kernel as K
+from taichi_sph.scheme.neighbours import CellGrid
+from taichi_sph.scheme.particles import ESCAPED, FLUID, MAX_BODIES, WATER, Particles
+
+DRY_LIMIT = 0.1
+
+
+class ProbeFamily:
+    """The probe protocol. `schedule` is "probe" (output.probe_interval) or "diagnostics"
+    (output.diagnostics_interval)."""
+
+    name: str = ""
+    schedule: str = "probe"
+    columns: list = []
+    units: list = []
+
+    def sample(self, t: float) -> list:
+        raise NotImplementedError
+
+
+class _Cached:
+    """One kernel launch per sample time, shared by the families that read slices of it."""
+
+    def __init__(self, compute):
+        self._compute, self._t, self._value = compute, None, None
+
+    def at(self, t):
+        if self._t is None or t != self._t:
+            self._t, self._value = t, self._compute()
+        return self._value
+
+
+def sample_points(probe: dict) -> np.ndarray:
+    if probe["position"] is not None:
+        return np.asarray([probe["position"]], float)
+    a, b = (np.asarray(p, float) for p in probe["segment"])
+    s = (np.arange(probe["samples"]) + 0.5) / probe["samples"]
+    return a + np.outer(s, b - a)
+
+
+@ti.data_oriented
+class PointSampler:
+    """Shepard sums at fixed points, one kernel for every point probe of a run:
+    S = sum_j W V_j, and sum_j W V_j p_j, sum_j W V_j u_j over fluid particles (water only where
+    `water_only`). Pressure probes, velocity probes and wave gauges read slices of it."""
+
+    def __init__(
+        self,
+        particles: Particles,
+        grid: CellGrid,
+        params,
+        points: np.ndarray,
+        water_only: np.ndarray,
+    ):
+        self.ps, self.grid, self.prm = particles, grid, params
+        self.count = len(points)
+        n = max(1, self.count)
+        dim = particles.dim
+        self.points = ti.Vector.field(dim, ti.f64, n)
+        self.water_only = ti.field(ti.i32, n)
+        self.sums = ti.Vector.field(dim + 2, particles.real, n)  # S, S p, S u
+        self.PointSums = ti.types.struct(
+            s=ti.types.vector(dim + 2, particles.real), water_only=ti.i32
+        )
+        if self.count:
+            self.points.from_numpy(np.asarray(points, float))
+            self.water_only.from_numpy(np.asarray(water_only, np.int32))
+
+    @ti.func
+    def sample_pair(self, j, r_jq, d2, acc: ti.template()):
+        """A fluid particle's W V_j, W V_j p_j and W V_j u_j at the point (numerics §10)."""
+        if self.ps.kind[j] == FLUID and (acc.water_only == 0 or self.ps.phase[j] == WATER):
+            wv = (
+                K.w(ti.sqrt(d2), self.prm.h[None], self.prm.a_d[None])
+                * self.ps.mass[j]
+                / self.ps.rho[j]
+            )
+            acc.s[0] += wv
+            acc.s[1] += wv * self.ps.p[j]
+            for a in ti.static(range(self.ps.dim)):
+                acc.s[2 + a] += wv * self.ps.vel[j][a]
+
+    @ti.kernel
+    def _sample(self):
+        h = self.prm.h[None]
+        for q in range(self.count):
+            acc = self.PointSums(
+                s=ti.Vector.zero(self.ps.real, self.ps.dim + 2), water_only=self.water_only[q]
+            )
+            self.grid.for_each_neighbour(-1, self.points[q], 4.0 * h * h, self.sample_pair, acc)
+            self.sums[q] = acc.s
+
+    def sample(self) -> np.ndarray:
+        """(count, dim + 2) array: S, sum W V p, sum W V u."""
+        if not self.count:
+            return np.zeros((0, self.ps.dim + 2))
+        self._sample()
+        return self.sums.to_numpy()[: self.count].astype(float)
+
+
+class PressureProbes(ProbeFamily):
+    """Pressure at points or averaged over sensor faces [Pa]; a dry point reads 0."""
+
+    name = "pressure"
+
+    def __init__(self, probes: list[dict]):
+        self.columns = [p["name"] for p in probes]
+        self.units = ["Pa"] * len(self.columns)
+        pts = [sample_points(p) for p in probes]
+        self.points = np.concatenate(pts) if pts else np.zeros((0, 2))
+        self.owner = np.concatenate([np.full(len(q), k) for k, q in enumerate(pts)]) if pts else []
+        self.water_only = np.zeros(len(self.points), np.int32)
+
+    def values(self, sums: np.ndarray) -> list[float]:
+        s = sums[:, 0]
+        p = np.where(s >= DRY_LIMIT, sums[:, 1] / np.maximum(s, 1e-300), 0.0)
+        return list(np.bincount(self.owner, weights=p) / np.bincount(self.owner))
+
+
+class VelocityProbes(ProbeFamily):
+    """Water velocity at points [m/s] (NaN where no water is in the kernel support)."""
+
+    name = "velocity"
+
+    def __init__(self, probes: list[dict], dim: int):
+        self.columns = [f"{p['name']}_{c}" for p in probes for c in "uvw"[:dim]]
+        self.units = ["m/s"] * len(self.columns)
+        self.points = np.asarray([p["position"] for p in probes], float).reshape(-1, dim)
+        self.water_only = np.ones(len(self.points), np.int32)
+
+    def values(self, sums: np.ndarray) -> list[float]:
+        s = sums[:, :1]
+        u = np.where(s >= DRY_LIMIT, sums[:, 2:] / np.maximum(s, 1e-300), np.nan)
+        return list(u.ravel())
+
+
+class WaveGauges(ProbeFamily):
+    """Free-surface elevation above still water at x [m]: the water column is traced up from the
+    bed along a vertical line of points dx/4 apart; the surface is the first level where the
+    kernel sum S = sum W V drops below 1/2 (S = 1/2 exactly on a flat free surface). Droplets
+    and splashes above the first dry level are never seen."""
+
+    name = "gauges"
+
+    def __init__(
+        self,
+        gauges: list[dict],
+        dx: float,
+        still: float,
+        depth: float,
+        dim: int,
+        mid_span: float = 0.0,
+    ):
+        self.columns = [g["name"] for g in gauges]
+        self.units = ["m"] * len(self.columns)
+        self.still, self.dz = still, 0.25 * dx
+        cols, self.slices = [], []
+        n0 = 0
+        for g in gauges:
+            top = g["top"] if g["top"] is not None else still + depth
+            z = np.arange(g["bottom"] + 0.5 * dx, top, self.dz)
+            pts = np.zeros((len(z), dim))
+            pts[:, 0], pts[:, dim - 1] = g["x"], z
+            if dim == 3:
+                pts[:, 1] = mid_span if g["y"] is None else g["y"]
+            cols.append(pts)
+            self.slices.append(slice(n0, n0 + len(z)))
+            n0 += len(z)
+        self.points = np.concatenate(cols) if cols else np.zeros((0, dim))
+        self.z = self.points[:, dim - 1] if len(self.points) else np.zeros(0)
+        self.water_only = np.ones(len(self.points), np.int32)
+
+    def values(self, sums: np.ndarray) -> list[float]:
+        out = []
+        for sl in self.slices:
+            s, z = sums[sl, 0], self.z[sl]
+            dry = np.nonzero(s < 0.5)[0]
+            if len(dry) == 0:
+                out.append(z[-1] - self.still)  # column full to the top searched
+            elif dry[0] == 0:
+                out.append(float(z[0] - 0.5 * self.dz - self.still))  # dry bed
+            else:
+                k = dry[0]  # linear crossing of S = 1/2 between the last wet and first dry level
+                z_s = z[k - 1] + (s[k - 1] - 0.5) / (s[k - 1] - s[k]) * (z[k] - z[k - 1])
+                out.append(float(z_s - self.still))
+        return out
+
+
+class _PointSlice(ProbeFamily):
+    """A point-probe family reading its slice of the run's one PointSampler launch."""
+
+    def __init__(self, family, sums: _Cached, part: slice):
+        self.family, self.sums, self.part = family, sums, part
+        self.name, self.columns, self.units = family.name, family.columns, family.units
+
+    def sample(self, t: float) -> list:
+        return self.family.values(self.sums.at(t)[self.part])
+
+
+def point_families(particles, grid, params, case) -> list:
+    """Pressure probes, velocity probes and wave gauges, sampled with one PointSampler call."""
+    pr, dim = case.probes, case.dim
+    fams = [
+        PressureProbes(pr["pressure"]),
+        VelocityProbes(pr["velocity"], dim),
+        WaveGauges(
+            pr["gauges"], case.dx, case.still_water_level, case.reference_depth, dim, case.mid_span
+        ),
+    ]
+    fams = [f for f in fams if f.columns]
+    if not fams:
+        return []
+    sampler = PointSampler(
+        particles,
+        grid,
+        params,
+        np.concatenate([f.points for f in fams]),
+        np.concatenate([f.water_only for f in fams]),
+    )
+    sums, out, n0 = _Cached(sampler.sample), [], 0
+    for f in fams:
+        out.append(_PointSlice(f, sums, slice(n0, n0 + len(f.points))))
+        n0 += len(f.points)
+    return out
+
+
+@ti.data_oriented
+class BodyForces(ProbeFamily):
+    """Force per unit width on each wall body: the pressure momentum the fluid exchanges with the
+    body's ghosts, F_b = sum_{i fluid} sum_{j in b} V_i V_j (p_i + p_j) grad_i W_ij, i.e. minus
+    the symmetric (momentum-conserving) pair force the ghosts put on the fluid. In the continuum
+    limit this is the integral of the wall pressure, int p n dS (free slip: no shear)."""
+
+    name = "forces"
+    schedule = "probe"
+
+    def __init__(
+        self, particles: Particles, grid: CellGrid, params, bodies: list[int], names: list[str]
+    ):
+        self.ps, self.grid, self.prm = particles, grid, params
+        self.bodies, self.names = bodies, names
+        dim = particles.dim
+        self.columns = [f"{n}_F{c}" for n in names for c in "xyz"[:dim]]
+        self.units = ["N/m" if dim == 2 else "N"] * len(self.columns)
+        self.force = ti.Vector.field(particles.dim, ti.f64, MAX_BODIES)
+        self.FluidState = ti.types.struct(v_i=particles.real, p_i=particles.real)
+
+    @ti.func
+    def force_pair(self, j, r_ji, d2, acc: ti.template()):
+        """V_i V_j (p_i + p_j) grad_i W_ij onto ghost j's body (numerics §10)."""
+        if self.ps.kind[j] != FLUID and d2 > 0.0:
+            gw = K.grad_factor(ti.sqrt(d2), self.prm.h[None], self.prm.a_d[None]) * r_ji
+            f = acc.v_i * self.ps.mass[j] * (acc.p_i + self.ps.p[j]) * gw
+            self.force[self.ps.body[j]] += ti.cast(f, ti.f64)
+
+    @ti.kernel
+    def _compute(self):
+        h = self.prm.h[None]
+        for b in range(MAX_BODIES):
+            self.force[b] = ti.Vector.zero(ti.f64, self.ps.dim)
+        for i in range(self.ps.n[None]):
+            if self.ps.kind[i] == FLUID:
+                acc = self.FluidState(v_i=self.ps.mass[i] / self.ps.rho[i], p_i=self.ps.p[i])
+                self.grid.for_each_neighbour(i, self.ps.pos[i], 4.0 * h * h, self.force_pair, acc)
+
+    def sample(self, t: float | None = None) -> list[float]:
+        """F_x, F_y (, F_z) of each logged body, in order."""
+        self._compute()
+        f = self.force.to_numpy()
+        return [float(v) for b in self.bodies for v in f[b]]
+
+
+@ti.data_oriented
+class RegionSums:
+    """Per region (box): water volume sum m/rho (green water V_G, numerics §10), fluid-particle
+    count and free-surface count (voids inside water that should be attached to a wall)."""
+
+    def __init__(self, particles: Particles, boxes: list[list[float]]):
+        self.ps = particles
+        self.count = len(boxes)
+        n = max(1, self.count)
+        dim = particles.dim
+        self.lo = ti.Vector.field(dim, ti.f64, n)
+        self.hi = ti.Vector.field(dim, ti.f64, n)
+        self.sums = ti.Vector.field(3, ti.f64, n)
+        if self.count:
+            b = np.asarray(boxes, float)
+            self.lo.from_numpy(b[:, :dim])
+            self.hi.from_numpy(b[:, dim:])
+
+    @ti.kernel
+    def _compute(self):
+        for q in range(self.count):
+            self.sums[q] = ti.Vector.zero(ti.f64, 3)
+        for i in range(self.ps.n[None]):
+            if self.ps.kind[i] == FLUID and self.ps.phase[i] == WATER:
+                x = self.ps.pos[i]
+                for q in range(self.count):
+                    inside = True
+                    for a in ti.static(range(self.ps.dim)):
+                        if x[a] < self.lo[q][a] or x[a] > self.hi[q][a]:
+                            inside = False
+                    if inside:
+                        self.sums[q] += ti.Vector(
+                            [
+                                ti.cast(self.ps.mass[i] / self.ps.rho[i], ti.f64),
+                                1.0,
+                                ti.cast(self.ps.fs[i], ti.f64),
+                            ]
+                        )
+
+    def sample(self) -> np.ndarray:
+        if not self.count:
+            return np.zeros((0, 3))
+        self._compute()
+        return self.sums.to_numpy()[: self.count]
+
+
+@ti.data_oriented
+class FrontProbes(ProbeFamily):
+    """Surge front [m]: the largest x + dx/2 of fluid particles in a band above the bed with at
+    least `min_neighbours` fluid neighbours, from `origin`."""
+
+    name = "front"
+
+    def __init__(self, particles: Particles, dx: float, probes: list[dict]):
+        self.ps, self.dx, self.probes = particles, dx, probes
+        self.columns = [p["name"] for p in probes]
+        self.units = ["m"] * len(self.columns)
+        self.front = ti.field(ti.f64, shape=())
+
+    @ti.kernel
+    def _largest_x(self, bottom: ti.f64, band: ti.f64, min_nb: ti.i32):
+        self.front[None] = -1e30
+        for i in range(self.ps.n[None]):
+            if self.ps.kind[i] == FLUID and self.ps.pos[i][self.ps.dim - 1] < bottom + band:
+                if self.ps.n_fluid_nb[i] >= min_nb:
+                    ti.atomic_max(self.front[None], self.ps.pos[i][0])
+
+    def sample(self, t: float | None = None) -> list[float]:
+        out = []
+        for p in self.probes:
+            band = 2.0 * self.dx if p["band"] is None else p["band"]
+            self._largest_x(p["bottom"], band, p["min_neighbours"])
+            x = float(self.front[None])
+            out.append(x + 0.5 * self.dx - p["origin"] if x > -1e29 else float("nan"))
+        return out
+
+
+def diagnostic_columns(dim: int) -> list[str]:
+    """Columns of probes/diagnostics.csv; momentum per axis, rotation in the vertical plane."""
+    return (
+        ["volume", "kinetic_energy"]
+        + [f"momentum_{c}" for c in "xyz"[:dim]]
+        + [
+            "angular_velocity",
+            "core_angular_velocity",
+            "mean_density",
+            "max_speed",
+            "free_surface",
+            "interior_voids",
+            "escaped",
+        ]
+    )
+
+
+def diagnostic_units(dim: int) -> list[str]:
+    """Units of diagnostic_columns (per unit width in 2D)."""
+    w = "/m" if dim == 2 else ""
+    return (
+        [f"m^3{w}", f"J{w}"] + [f"kg m/s{w}"] * dim + ["1/s", "1/s", "kg/m^3", "m/s", "-", "-", "-"]
+    )
+
+
+def _angular_velocity(m, rel, u) -> float:
+    """Rigid-body rate sum m (r x u) / sum m r^2 in the plane of x and the vertical (last) axis
+    (counter-clockwise positive seen with x right and up up)."""
+    cross = rel[:, 0] * u[:, -1] - rel[:, -1] * u[:, 0]
+    inertia = (m * (rel[:, 0] ** 2 + rel[:, -1] ** 2)).sum()
+    return float((m * cross).sum() / inertia) if inertia > 0 else 0.0
+
+
+def diagnostics(state: dict, void_radius: float) -> list[float]:
+    """Global measures of the fluid from host copies of the particle fields."""
+    fl = state["kind"] == FLUID
+    x, u, m, rho = state["pos"][fl], state["vel"][fl], state["mass"][fl], state["rho"][fl]
+    fs = state["fs"][fl] == 1
+    centre = (m[:, None] * x).sum(0) / m.sum()
+    rel = x - centre
+    voids, core_omega = 0, 0.0
+    if void_radius > 0:
+        core = np.linalg.norm(rel, axis=1) < void_radius
+        voids = int(np.count_nonzero(fs & core))
+        core_omega = _angular_velocity(m[core], rel[core], u[core]) if core.any() else 0.0
+    speed = np.linalg.norm(u, axis=1)
+    return (
+        [float((m / rho).sum()), float(0.5 * (m * speed**2).sum())]
+        + [float(mom) for mom in (m[:, None] * u).sum(0)]
+        + [
+            _angular_velocity(m, rel, u),
+            core_omega,
+            float(rho.mean()),
+            float(speed.max()),
+            int(fs.sum()),
+            voids,
+            int(np.count_nonzero(state["kind"] == ESCAPED)),
+        ]
+    )
+
+
+class _RegionFamily(ProbeFamily):
+    """Green water (V_G per box) or region sums (volume, particles, free surface per box),
+    reading their rows of the run's one RegionSums launch."""
+
+    def __init__(self, name: str, regions: list[dict], sums: _Cached, rows: slice, dim: int):
+        self.name, self.sums, self.rows = name, sums, rows
+        vol = "m^3/m" if dim == 2 else "m^3"
+        if name == "green_water":
+            self.columns = [r["name"] for r in regions]
+            self.units = [vol] * len(regions)
+        else:
+            self.columns = [
+                f"{r['name']}_{c}" for r in regions for c in ("volume", "particles", "surface")
+            ]
+            self.units = [vol, "-", "-"] * len(regions)
+
+    def sample(self, t: float) -> list:
+        block = self.sums.at(t)[self.rows]
+        if self.name == "green_water":
+            return list(block[:, 0])
+        return [float(v) for v in block.ravel()]
+
+
+class PaddleMotion(ProbeFamily):
+    """Displacement [m] and velocity [m/s] of each wave-maker body."""
+
+    name = "paddle"
+
+    def __init__(self, walls: list):
+        self.paddles = [w for w in walls if w.paddle]
+        self.columns = [f"{w.name}_{c}" for w in self.paddles for c in ("x", "u")]
+        self.units = ["m", "m/s"] * len(self.paddles)
+
+    def sample(self, t: float) -> list:
+        return [v for w in self.paddles for v in w.motion.signal.state(t)[:2]]
+
+
+class Diagnostics(ProbeFamily):
+    """Global measures of the fluid (`diagnostics`), at output.diagnostics_interval."""
+
+    name = "diagnostics"
+    schedule = "diagnostics"
+
+    def __init__(self, solver, dim: int, void_radius: float):
+        self.solver, self.void_radius = solver, void_radius
+        self.columns, self.units = diagnostic_columns(dim), diagnostic_units(dim)
+
+    def sample(self, t: float) -> list:
+        state = self.solver.state(("pos", "vel", "rho", "mass", "kind", "fs"))
+        return diagnostics(state, self.void_radius)
+
+
+def probe_families(solver, case) -> list:
+    """Every probe family of the case, in the order its CSVs are written (numerics §10)."""
+    ps, grid, prm, pr = solver.ps, solver.grid, solver.prm, case.probes
+    fams = point_families(ps, grid, prm, case)
+    if any(w.paddle for w in case.walls):
+        fams.append(PaddleMotion(case.walls))
+    if pr["front"]:
+        fams.append(FrontProbes(ps, case.dx, pr["front"]))
+    logged = [b for b, w in enumerate(case.walls) if w.force]
+    if logged:
+        fams.append(BodyForces(ps, grid, prm, logged, [case.walls[b].name for b in logged]))
+    green, regions = pr["green_water"], pr["regions"]
+    if green or regions:
+        sums = _Cached(RegionSums(ps, [r["box"] for r in green + regions]).sample)
+        if green:
+            fams.append(_RegionFamily("green_water", green, sums, slice(0, len(green)), case.dim))
+        if regions:
+            fams.append(_RegionFamily("regions", regions, sums, slice(len(green), None), case.dim))
+    fams.append(Diagnostics(solver, case.dim, pr["void_radius"]))
+    return fams

@@ -1,0 +1,192 @@
+"""A run: the solver with its run directory, probe/snapshot/checkpoint schedule and progress.
+
+Probes and snapshots sample the state at the start of a step, where every derived field
+(pressure, ghosts, free surface) has just been computed for that state.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from taichi_sph.output import writers as output
+from taichi_sph.output.probes import probe_families
+from taichi_sph.runner.progress import Progress
+from taichi_sph.runner.solver import SimulationError, Solver
+from taichi_sph.scheme.particles import ESCAPED, PERSISTENT
+from taichi_sph.setup.case import Case
+
+
+class Simulation:
+    """A solver with its run directory: probes, snapshots, checkpoints, progress."""
+
+    def __init__(
+        self,
+        case: Case,
+        run_dir: Path,
+        info: dict,
+        resume: bool = False,
+        quiet: bool = False,
+        live: bool = False,
+        start_time: float = 0.0,
+    ):
+        self.case, self.run_dir, self.info = case, Path(run_dir), info
+        self.out_cfg = case.output
+        self.end_time = case.end_time
+        self.solver = Solver(case, info["precision"])
+        self.probes = probe_families(self.solver, case)
+        self._prepare_directory(resume)
+        self.snapshots: list[tuple[float, str]] = []
+        self.next = {"probe": 0.0, "diag": 0.0, "snap": 0.0, "ckpt": 0.0}
+        if start_time and not resume:  # a warm start (taichi_sph.setup.warm_start)
+            self.solver.t = float(start_time)
+            self.next = dict.fromkeys(self.next, self.solver.t)
+        self.resumed_from = None
+        self.wall_before, self._wall0 = 0.0, time.perf_counter()
+        if resume:
+            self._resume()
+        self.csv = {
+            f.name: output.ProbeCSV(self.run_dir / f"probes/{f.name}.csv", f.columns, f.units)
+            for f in self.probes
+        }
+        self.live = self._live_view() if live else None
+        self.progress = Progress(
+            self.end_time,
+            case.counts["total"],
+            interval=self.out_cfg["progress_interval"],
+            quiet=quiet,
+        )
+
+    def probe_units(self) -> dict:
+        """{family: {column: unit}} of every probe CSV (for run.json)."""
+        return {f.name: dict(zip(["time"] + f.columns, ["s"] + f.units)) for f in self.probes}
+
+    def _prepare_directory(self, resume: bool) -> None:
+        for sub in ("probes", "snapshots", "checkpoints"):
+            (self.run_dir / sub).mkdir(parents=True, exist_ok=True)
+            if not resume:  # a new run into an old directory starts clean
+                for old in (self.run_dir / sub).iterdir():
+                    if old.is_file():
+                        old.unlink()
+
+    def _live_view(self):
+        from taichi_sph.runner.live import LiveView
+
+        water = self.case.phases[0]
+        g_abs = float(np.linalg.norm(self.case.gravity))
+        p_range = max(water.rho0 * g_abs * self.case.reference_depth, 0.01 * water.B)
+        return LiveView(self.solver.ps, self.case.domain_lo, self.case.domain_hi, p_range)
+
+    # ------------------------------------------------------------------ schedule
+    def _due(self, key: str, interval: float, t: float) -> bool:
+        if t + 1e-12 < self.next[key]:
+            return False
+        self.next[key] = (math.floor(t / interval + 1e-9) + 1) * interval if interval > 0 else t
+        return True
+
+    def _record(self) -> None:
+        s, t = self.solver, self.solver.t
+        oc = self.out_cfg
+        if (
+            oc["checkpoint_interval"] > 0
+            and s.steps > 0
+            and self._due("ckpt", oc["checkpoint_interval"], t)
+        ):
+            self.checkpoint()
+        due = {
+            "probe": oc["probe_interval"] == 0 or self._due("probe", oc["probe_interval"], t),
+            "diagnostics": self._due("diag", oc["diagnostics_interval"], t),
+        }
+        for family in self.probes:
+            if due[family.schedule]:
+                self.csv[family.name].write(t, family.sample(t))
+        if oc["snapshot_interval"] > 0 and self._due("snap", oc["snapshot_interval"], t):
+            self.snapshot()
+        elif s.steps == 0 and not self.snapshots:
+            self.snapshot()
+
+    def snapshot(self) -> None:
+        s = self.solver
+        name = f"snap_{len(self.snapshots):05d}.vtu"
+        state = s.state()
+        if s.escaped:  # removed particles are not part of the flow any more
+            keep = state["kind"] != ESCAPED
+            state = {k: v[keep] for k, v in state.items()}
+        output.write_vtu(self.run_dir / "snapshots" / name, state, self.case.dim)
+        self.snapshots.append((s.t, name))
+        output.write_pvd(
+            self.run_dir / "snapshots.pvd", [(t, f"snapshots/{f}") for t, f in self.snapshots]
+        )
+
+    def checkpoint(self) -> None:
+        s = self.solver
+        # wall_s: stepping time of the whole run up to here, over every resumed part
+        meta = {
+            "t": s.t,
+            "steps": s.steps,
+            "acc_max": s.acc_max,
+            "next": self.next,
+            "snapshots": self.snapshots,
+            "wall_s": self.wall_before + time.perf_counter() - self._wall0,
+        }
+        output.save_checkpoint(self.run_dir / "checkpoints", s.steps, s.state(PERSISTENT), meta)
+
+    def _resume(self) -> None:
+        found = output.load_checkpoint(self.run_dir / "checkpoints")
+        if found is None:
+            raise SimulationError(f"--resume: no checkpoint in {self.run_dir / 'checkpoints'}")
+        arrays, meta = found
+        self.solver.load_state(arrays, meta)
+        self.next = meta["next"]
+        self.next["ckpt"] = meta["t"] + 1e-9  # do not rewrite the checkpoint we start from
+        self.snapshots = [tuple(e) for e in meta["snapshots"]]
+        for csv in (self.run_dir / "probes").glob("*.csv"):
+            output.truncate_csv(csv, meta["t"])
+        self.resumed_from = {"t": meta["t"], "steps": meta["steps"]}
+        # older checkpoints lack it; a --branch-from run counts its parent's time before the branch
+        self.wall_before = meta.get("wall_s", 0.0)
+
+    # ------------------------------------------------------------------ run
+    def run(self, end_time: float | None = None) -> dict:
+        end = self.end_time if end_time is None else end_time
+        s = self.solver
+        wall0 = self._wall0 = time.perf_counter()
+        steps0 = s.steps
+        try:
+            while s.t < end - 1e-12:
+                s.begin_step()
+                self._record()
+                s.finish_step()
+                if s.events:
+                    self.progress.message(s.events)
+                    s.events.clear()
+                self.progress.update(s.t, s.steps, s.dt)
+                if self.live is not None and s.steps % 10 == 0:
+                    self.live.update()
+            s.begin_step()  # final state: derived fields for the last probes and snapshot
+            if self.out_cfg["checkpoint_interval"] > 0 and s.steps > 0:
+                # a checkpoint at the end: --resume to a later end time and --branch-from go
+                # on from here (taken before this state's probes, like the periodic ones)
+                self.checkpoint()
+                self.next["ckpt"] = max(self.next["ckpt"], s.t + 1e-9)
+            self._record()
+            if not self.snapshots or self.snapshots[-1][0] < s.t:
+                self.snapshot()
+        finally:
+            for f in self.csv.values():
+                f.close()
+        wall = time.perf_counter() - wall0
+        steps = s.steps - steps0
+        self.progress.finish()
+        return {
+            "wall_s": wall,
+            "steps": steps,
+            "t_end": s.t,
+            "escaped": s.escaped,
+            "run_steps": s.steps,
+            "run_stepping_wall_s": self.wall_before + wall,
+            "particle_steps_per_s": steps * self.case.counts["total"] / wall if wall else 0.0,
+        }

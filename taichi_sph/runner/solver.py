@@ -1,0 +1,152 @@
+"""One time step over the scheme's kernels (docs/numerics.md §7).
+
+Solver.step(): for each RK stage, walls to the stage time -> neighbour search -> EOS -> ghost
+pressure -> renormalisation/normals -> free-surface scan -> right-hand side -> RK update; then
+shifting. runner.simulation wraps it with the probe/snapshot/checkpoint schedule.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import taichi as ti
+
+from taichi_sph.flume.damping import DampingRegions
+from taichi_sph.scheme.boundary import GhostBoundary
+from taichi_sph.scheme.equations import DeltaPlusScheme
+from taichi_sph.scheme.free_surface import FreeSurface
+from taichi_sph.scheme.integrator import RK4, STAGE_TIME, time_step
+from taichi_sph.scheme.neighbours import CellGrid
+from taichi_sph.scheme.parameters import SchemeParams
+from taichi_sph.scheme.particles import ESCAPED, FLUID, PERSISTENT, Particles
+from taichi_sph.scheme.shifting import Shifting
+from taichi_sph.setup.case import Case
+
+
+class SimulationError(RuntimeError):
+    """The run became unphysical (non-finite values, particles leaving the domain)."""
+
+
+class Solver:
+    """The particle store and the scheme's kernels of a case, stepped in time."""
+
+    def __init__(self, case: Case, precision: str = "f64"):
+        self.case = case
+        dim, sch = case.dim, case.scheme
+        real = ti.f64 if precision == "f64" else ti.f32
+        capacity = int(math.ceil(case.counts["total"] * case.runtime["capacity_factor"]))
+        self.ps = Particles(dim, capacity, real)
+        self.ps.load(case.arrays)
+        self.ps.set_phase_constants(case.phases)
+        self.prm = SchemeParams(dim, real)
+        self.prm.set(
+            dim=dim,
+            dx=case.dx,
+            h=case.h,
+            gravity=case.gravity.tolist(),
+            delta=sch.delta,
+            alpha=sch.alpha,
+            tic=sch.tic,
+            shift_prefactor=sch.shift_prefactor,
+            shift_R=sch.shift_R,
+            shift_n=sch.shift_n,
+            shift_cap=sch.shift_cap,
+            lambda_surface=sch.lambda_surface,
+            lambda_interior=sch.lambda_interior,
+            lambda_splash=sch.lambda_splash,
+        )
+        self.grid = CellGrid(self.ps, case.domain_lo, case.domain_hi, 2.0 * case.h)  # support 2h
+        self.boundary = GhostBoundary(self.ps, self.grid, case.motions, self.prm)
+        self.damping = DampingRegions(dim, real, case.absorbers, sch.alpha, sch.delta)
+        self.scheme = DeltaPlusScheme(self.ps, self.grid, self.prm, self.damping)
+        self.free_surface = FreeSurface(self.ps, self.grid, self.prm)
+        self.shifting = Shifting(self.ps)
+        self.rk = RK4(self.ps)
+        self.remove_escaped = case.runtime["escaped"] == "remove"
+        self.escaped = 0  # fluid particles removed so far (runtime.escaped = remove)
+        self.events: list[str] = []  # messages for the log, taken by Simulation
+        self.t = 0.0
+        self.steps = 0
+        self.acc_max = 0.0
+        self.dt = self.next_dt()
+
+    # ------------------------------------------------------------------ one step
+    def next_dt(self) -> float:
+        return time_step(self.case.dt_limits, self.case.h, self.acc_max)
+
+    def evaluate(self, t: float, reorder: bool = False) -> None:
+        """Everything the right-hand side needs at state time t."""
+        self.boundary.set_time(t)
+        bad = self.grid.build(self.remove_escaped)
+        if bad >= 0:
+            raise SimulationError(self._describe_bad(bad, t))
+        gone = int(self.grid.escaped[None])
+        if gone:
+            self.escaped += gone
+            i = int(self.grid.escaped_last[None])
+            self.events.append(
+                f"t = {t:.6g} s: {gone} fluid particle(s) left the domain and were removed "
+                f"(runtime.escaped = remove), e.g. particle {int(self.ps.pid[i])} at "
+                f"{np.array2string(self.ps.pos[i].to_numpy(), precision=4)}; "
+                f"{self.escaped} removed so far"
+            )
+        if reorder:
+            self.grid.reorder()
+        self.scheme.equation_of_state()
+        self.boundary.extrapolate_pressure()
+        self.scheme.renormalisation_pass()
+        self.free_surface.scan()
+
+    def begin_step(self) -> None:
+        """Stage-1 evaluation at the current time (probes and snapshots read this state)."""
+        self.dt = self.next_dt()
+        every = self.case.runtime["reorder_every"]
+        due = every > 0 and self.steps % every == 0
+        self.evaluate(self.t, reorder=due)
+
+    def finish_step(self) -> None:
+        t, dt = self.t, self.dt
+        self.rk.begin()
+        acc = 0.0
+        for s in range(4):
+            if s > 0:
+                self.evaluate(t + STAGE_TIME[s] * dt)
+            self.scheme.right_hand_side(int(s == 3 and self.case.scheme.shifting))
+            acc = max(acc, float(self.scheme.acc_max[None]))
+            self.rk.stage(s, dt)
+        if self.case.scheme.shifting:
+            self.shifting.apply()
+        self.acc_max = acc
+        self.t = t + dt
+        self.steps += 1
+
+    def step(self) -> None:
+        self.begin_step()
+        self.finish_step()
+
+    # ------------------------------------------------------------------ state access
+    def state(self, names=PERSISTENT + ("p", "fs")) -> dict:
+        return self.ps.snapshot(names)
+
+    def load_state(self, arrays: dict, meta: dict) -> None:
+        self.ps.load(arrays)
+        self.t, self.steps, self.acc_max = meta["t"], meta["steps"], meta["acc_max"]
+        self.escaped = int(np.count_nonzero(arrays["kind"] == ESCAPED))
+
+    def _describe_bad(self, i: int, t: float) -> str:
+        ps = self.ps
+        x = ps.pos[i].to_numpy()
+        kind = "fluid" if ps.kind[i] == FLUID else "wall ghost"
+        where = f"particle {int(ps.pid[i])} ({kind}) at {np.array2string(x, precision=4)}"
+        if not np.all(np.isfinite(x)):
+            what = "its position is not finite"
+        elif not np.all(np.isfinite(ps.vel[i].to_numpy())) or not math.isfinite(ps.rho[i]):
+            what = "its velocity or density is not finite"
+        else:
+            lo, hi = self.case.domain_lo, self.case.domain_hi
+            what = (
+                f"it left the domain {np.round(lo, 4).tolist()} - {np.round(hi, 4).tolist()}"
+                " (runtime.domain)"
+            )
+        return f"step {self.steps}, t = {t:.6g} s: {where}: {what}"

@@ -1,0 +1,219 @@
+"""The delta+ SPH right-hand side (paper eq. 1-4, 11; numerics §2-3), one ti.func per term.
+
+Per RK stage: `equation_of_state` (all fluid), `renormalisation_pass` (L_i, <grad rho>^L,
+lambda, normals), then, after the free-surface scan, `right_hand_side` (continuity with density
+diffusion, momentum with the TIC pressure gradient, gravity and artificial viscosity; on the last
+stage also the shifting sum). Pairs of different phases skip both diffusive terms; wall ghosts are
+seen by a fluid particle through the density its own phase's inverse EOS gives their pressure.
+"""
+
+import taichi as ti
+
+from taichi_sph.flume.damping import DampingRegions
+from taichi_sph.scheme import eos
+from taichi_sph.scheme import kernel as K
+from taichi_sph.scheme.free_surface import smallest_eigenvalue, unit_normal
+from taichi_sph.scheme.neighbours import CellGrid
+from taichi_sph.scheme.particles import FLUID, GHOST, OTHER_PHASE, SAME_PHASE, WATER, Particles
+from taichi_sph.scheme.shifting import shifting_limit, shifting_weight
+
+
+@ti.func
+def continuity(rho_i, u_ji, grad_w, v_j):
+    """-rho_i (u_j - u_i) . grad_i W_ij V_j  (eq. 1, first term)."""
+    return -rho_i * u_ji.dot(grad_w) * v_j
+
+
+@ti.func
+def density_diffusion(rho_ji, grad_rho_i, grad_rho_j, r_ji, r2, grad_w, v_j):
+    """D_ij . grad_i W_ij V_j with D_ij = 2[(rho_j - rho_i) - 1/2(<grad rho>_i + <grad rho>_j).r_ji]
+    r_ji/|r_ji|^2  (eq. 2)."""
+    d_scalar = 2.0 * (rho_ji - 0.5 * (grad_rho_i + grad_rho_j).dot(r_ji)) / r2
+    return d_scalar * r_ji.dot(grad_w) * v_j
+
+
+@ti.func
+def artificial_viscosity(u_ji, r_ji, r2, grad_w, v_j):
+    """pi_ij grad_i W_ij V_j, pi_ij = (u_j - u_i).r_ji/|r_ji|^2  (eq. 3)."""
+    return u_ji.dot(r_ji) / r2 * grad_w * v_j
+
+
+@ti.func
+def tic_pressure_gradient(p_i, sum_pj_gw, sum_gw, use_difference):
+    """<grad p>^TIC (eq. 11) from sum_j p_j grad W V_j and sum_j grad W V_j:
+    sum (p_j - p_i) when p_i < 0 and i is not in S_F (use_difference), else sum (p_j + p_i)."""
+    res = sum_pj_gw + p_i * sum_gw
+    if use_difference:
+        res = sum_pj_gw - p_i * sum_gw
+    return res
+
+
+@ti.data_oriented
+class DeltaPlusScheme:
+    def __init__(self, particles: Particles, grid: CellGrid, params, damping: DampingRegions):
+        self.ps, self.grid, self.prm, self.damping = particles, grid, params, damping
+        self.acc_max = ti.field(particles.real, shape=())
+        real, dim = particles.real, particles.dim
+        vec, mat = ti.types.vector(dim, real), ti.types.matrix(dim, dim, real)
+        # what each pass accumulates over a particle's neighbours, with the particle's own state
+        self.RenormalisationSums = ti.types.struct(
+            m=mat, sum_gw=vec, sum_drho=vec, n_fluid=ti.i32, rho_i=real, phase=ti.i32
+        )
+        self.RightHandSideSums = ti.types.struct(
+            phase=ti.i32,
+            rho_i=real,
+            u_i=vec,
+            grad_rho_i=vec,
+            with_shift=ti.i32,
+            in_sf=ti.i32,
+            drho_cont=real,
+            drho_diff=real,
+            sum_pgw=vec,
+            sum_gw=vec,
+            visc=vec,
+            shift_sum=vec,
+            wall_dir=vec,
+        )
+
+    @ti.func
+    def neighbour_density_volume(self, j, phase_i):
+        """rho_j and V_j as seen by a particle of phase_i. A ghost's density comes from the
+        inverse EOS of phase_i; its volume is its lattice cell (kept in `mass`): a ghost is a piece
+        of wall, and a pressure-dependent volume would make deep walls look thinner than the fluid
+        and shifting would drift particles into them."""
+        rho_j = self.ps.rho[j]  # a ghost holds water's density (boundary.extrapolate_pressure)
+        v_j = self.ps.mass[j]
+        if self.ps.kind[j] == FLUID:
+            v_j = self.ps.mass[j] / rho_j
+        elif phase_i != WATER:
+            rho_j = eos.density(
+                self.ps.p[j], self.ps.rho0[phase_i], self.ps.B[phase_i], self.ps.gamma[phase_i]
+            )
+        return rho_j, v_j
+
+    @ti.kernel
+    def equation_of_state(self):
+        for i in range(self.ps.n[None]):
+            if self.ps.kind[i] == FLUID:
+                k = self.ps.phase[i]
+                self.ps.p[i] = eos.pressure(
+                    self.ps.rho[i], self.ps.rho0[k], self.ps.B[k], self.ps.gamma[k]
+                )
+
+    @ti.func
+    def renormalisation_pair(self, j, r_ji, d2, acc: ti.template()):
+        """M_i, sum grad W V_j and sum (rho_j - rho_i) grad W V_j over the own phase and ghosts
+        (numerics §2, §4)."""
+        kind = self.ps.pair_kind(acc.phase, j)
+        if kind != OTHER_PHASE:
+            rho_j, v_j = self.neighbour_density_volume(j, acc.phase)
+            gw = K.grad_factor(ti.sqrt(d2), self.prm.h[None], self.prm.a_d[None]) * r_ji * v_j
+            acc.m += r_ji.outer_product(gw)
+            acc.sum_gw += gw
+            acc.sum_drho += (rho_j - acc.rho_i) * gw
+            if kind == SAME_PHASE:
+                acc.n_fluid += 1
+
+    @ti.kernel
+    def renormalisation_pass(self):
+        """L_i = M_i^-1, <grad rho>^L_i = L_i sum (rho_j - rho_i) grad W V_j (numerics §2),
+        lambda_i = min eig M_i and n_i = -L_i sum grad W V_j / |.| (numerics §4)."""
+        h = self.prm.h[None]
+        for i in range(self.ps.n[None]):
+            if self.ps.kind[i] == FLUID:
+                acc = self.RenormalisationSums(
+                    m=ti.Matrix.zero(self.ps.real, self.ps.dim, self.ps.dim),
+                    sum_gw=ti.Vector.zero(self.ps.real, self.ps.dim),
+                    sum_drho=ti.Vector.zero(self.ps.real, self.ps.dim),
+                    n_fluid=0,
+                    rho_i=self.ps.rho[i],
+                    phase=self.ps.phase[i],
+                )
+                self.grid.for_each_neighbour(
+                    i, self.ps.pos[i], 4.0 * h * h, self.renormalisation_pair, acc
+                )
+                lam = smallest_eigenvalue(acc.m)
+                # renormalise only where M is well conditioned: in films and drops
+                # (lambda <= lambda_surface) M^-1 amplifies noise into <grad rho> and the normals
+                l_mat = ti.Matrix.identity(self.ps.real, self.ps.dim)
+                if lam > self.prm.lambda_surface[None]:
+                    l_mat = acc.m.inverse()
+                self.ps.L[i] = l_mat
+                self.ps.grad_rho[i] = l_mat @ acc.sum_drho
+                self.ps.lam[i] = lam
+                self.ps.normal[i] = unit_normal(-(l_mat @ acc.sum_gw))
+                self.ps.n_fluid_nb[i] = acc.n_fluid
+
+    @ti.func
+    def right_hand_side_pair(self, j, r_ji, d2, acc: ti.template()):
+        """One neighbour's share of eq. 1: continuity and the pressure sums from every neighbour;
+        density diffusion, shifting (and, fluid only, viscosity and S_F) within the own phase
+        and with ghosts (numerics §2, §3, §5)."""
+        h, a_d = self.prm.h[None], self.prm.a_d[None]
+        kind = self.ps.pair_kind(acc.phase, j)
+        rho_j, v_j = self.neighbour_density_volume(j, acc.phase)
+        d = ti.sqrt(d2)
+        gw = K.grad_factor(d, h, a_d) * r_ji
+        u_ji = self.ps.vel[j] - acc.u_i
+        if kind == GHOST:
+            acc.wall_dir += gw * v_j
+        acc.drho_cont += continuity(acc.rho_i, u_ji, gw, v_j)
+        acc.sum_pgw += self.ps.p[j] * gw * v_j
+        acc.sum_gw += gw * v_j
+        if kind != OTHER_PHASE:
+            grad_rho_j = acc.grad_rho_i  # ghosts take <grad rho>_i (numerics §8)
+            if kind == SAME_PHASE:
+                grad_rho_j = self.ps.grad_rho[j]
+                acc.visc += artificial_viscosity(u_ji, r_ji, d2, gw, v_j)
+                if self.ps.fs[j] == 1:
+                    acc.in_sf = 1
+            acc.drho_diff += density_diffusion(
+                rho_j - acc.rho_i, acc.grad_rho_i, grad_rho_j, r_ji, d2, gw, v_j
+            )
+            if acc.with_shift:
+                acc.shift_sum += shifting_weight(K.w(d, h, a_d), self.prm) * gw * v_j
+
+    @ti.kernel
+    def right_hand_side(self, with_shift: ti.i32):
+        """d rho/dt and du/dt (eq. 1); with_shift also fills `shift` (eq. 1, last line)."""
+        h, g = self.prm.h[None], self.prm.gravity[None]
+        delta, alpha, tic = self.prm.delta[None], self.prm.alpha[None], self.prm.tic[None]
+        self.acc_max[None] = 0.0
+        for i in range(self.ps.n[None]):
+            if self.ps.kind[i] == FLUID:
+                xi, rho_i, p_i, ph = self.ps.pos[i], self.ps.rho[i], self.ps.p[i], self.ps.phase[i]
+                c0, rho0 = self.ps.c0[ph], self.ps.rho0[ph]
+                zero = ti.Vector.zero(self.ps.real, self.ps.dim)
+                acc = self.RightHandSideSums(
+                    phase=ph,
+                    rho_i=rho_i,
+                    u_i=self.ps.vel[i],
+                    grad_rho_i=self.ps.grad_rho[i],
+                    with_shift=with_shift,
+                    in_sf=self.ps.fs[i],
+                    drho_cont=0.0,
+                    drho_diff=0.0,
+                    sum_pgw=zero,
+                    sum_gw=zero,
+                    visc=zero,
+                    shift_sum=zero,
+                    wall_dir=zero,
+                )
+                self.grid.for_each_neighbour(i, xi, 4.0 * h * h, self.right_hand_side_pair, acc)
+                alpha_i, delta_i = self.damping.coefficients(xi, alpha, delta)  # numerics §6
+                use_difference = tic == 1 and p_i < 0.0 and acc.in_sf == 0
+                grad_p = tic_pressure_gradient(p_i, acc.sum_pgw, acc.sum_gw, use_difference)
+                accel = g - grad_p / rho_i + alpha_i * h * c0 * rho0 / rho_i * acc.visc
+                self.ps.drho[i] = acc.drho_cont + delta_i * h * c0 * acc.drho_diff
+                self.ps.dvel[i] = accel
+                ti.atomic_max(self.acc_max[None], accel.norm())
+                if with_shift:
+                    self.ps.shift[i] = shifting_limit(
+                        -self.prm.shift_prefactor[None] * acc.shift_sum,
+                        acc.in_sf,
+                        unit_normal(acc.wall_dir),
+                        self.ps.normal[i],
+                        self.ps.lam[i],
+                        self.ps.fs[i],
+                        self.prm,
+                    )

@@ -1,0 +1,452 @@
+"""Case builder: from the validated config to host arrays of particles, wall bodies and constants.
+
+Plain numpy (set-up only). Fluid blocks and walls sit on one lattice of spacing dx: a fluid
+particle's centre is dx/2 from the face of the wall next to it and the first ghost layer is dx/2
+behind that face, so the wall face lies exactly on the box edges given in the case.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from taichi_sph.flume import motion, paddle
+from taichi_sph.flume.damping import kinematic_viscosity, region_alpha
+from taichi_sph.scheme import eos
+from taichi_sph.scheme.particles import FLUID, WALL, WATER
+from taichi_sph.setup.config import ConfigError
+
+PHASES = ("water", "air")
+
+
+@dataclass
+class Phase:
+    """Constants of one phase's Tait EOS (numerics §2)."""
+
+    rho0: float  # [kg/m^3]
+    gamma: float  # [-]
+    c0: float  # [m/s]
+
+    @property
+    def B(self) -> float:  # noqa: N802 - the paper's symbol
+        """Stiffness c0^2 rho0 / gamma [Pa]."""
+        return eos.stiffness(self.rho0, self.c0, self.gamma)
+
+
+@dataclass
+class Scheme:
+    """The scheme's coefficients, resolved (numerics §2-7): what the kernels are given."""
+
+    delta: float
+    alpha: float
+    tic: bool
+    shifting: bool  # `auto` resolved: on with TIC
+    cfl: float
+    shift_prefactor: float  # shift_coefficient CFL Ma h^2 [m^2] (numerics §5)
+    shift_R: float  # noqa: N815 - the paper's symbol
+    shift_n: int
+    shift_cap: float  # [m]
+    lambda_surface: float
+    lambda_interior: float
+    lambda_splash: float
+
+
+@dataclass
+class Wall:
+    """One wall body: its name, prescribed motion, whether its force is logged."""
+
+    name: str
+    motion: object
+    force: bool
+    paddle: bool  # driven by the wave maker
+
+
+@dataclass
+class Case:
+    """Everything a run needs, derived once from the validated config: the time loop, the
+    probes and the output read this, never the config."""
+
+    name: str
+    dim: int
+    end_time: float  # [s]
+    reference_depth: float  # [m]
+    dx: float  # [m]
+    h: float  # [m]
+    arrays: dict  # host particle arrays (persistent fields)
+    phases: list  # [water, air]: Phase
+    gravity: np.ndarray  # [m/s^2]
+    u_ref: float  # [m/s]
+    c_max: float  # largest sound speed of the phases present [m/s]
+    mach: float  # u_ref / c_max, of the shifting prefactor
+    viscosity: float  # nu of the scheme's alpha in water [m^2/s] (numerics §2)
+    scheme: Scheme
+    absorbers: list  # damping regions, alpha resolved from nu (numerics §6)
+    alpha_max: float  # largest alpha anywhere (the viscous time-step limit)
+    walls: list  # Wall per body, in body order
+    probes: dict  # the validated probe specs (numerics §10)
+    still_water_level: float  # [m] the gauges' zero
+    mid_span: float  # [m] 3D: the middle of the fluid's y extent (gauges' default y)
+    output: dict  # intervals [s]
+    runtime: dict  # precision, capacity_factor, escaped, reorder_every
+    domain_lo: np.ndarray
+    domain_hi: np.ndarray
+    counts: dict = field(default_factory=dict)
+
+    @property
+    def dt_limits(self) -> dict:
+        """Time-step limits that do not change during a run [s] (numerics §7): acoustic
+        CFL h / c_max and viscous 0.125 h^2 / nu_max."""
+        nu_max = kinematic_viscosity(self.alpha_max, self.h, self.c_max, self.dim)
+        out = {"acoustic": self.scheme.cfl * self.h / self.c_max}
+        if nu_max > 0.0:
+            out["viscous"] = 0.125 * self.h * self.h / nu_max
+        return out
+
+    @property
+    def body_names(self) -> list:
+        return [w.name for w in self.walls]
+
+    @property
+    def motions(self) -> list:
+        return [w.motion for w in self.walls]
+
+
+def lattice(lo, hi, dx: float) -> np.ndarray:
+    """Cell centres of the dx lattice filling the box [lo, hi)."""
+    axes = [
+        lo[a] + dx * (np.arange(max(1, int(round((hi[a] - lo[a]) / dx)))) + 0.5)
+        for a in range(len(lo))
+    ]
+    return np.stack([g.ravel() for g in np.meshgrid(*axes, indexing="ij")], axis=1)
+
+
+def _split(box, dim):
+    return np.asarray(box[:dim], float), np.asarray(box[dim:], float)
+
+
+def tank_ghosts(box, layers: int, lid: bool, dx: float, dim: int) -> np.ndarray:
+    """Ghost layers around the inner box: sides and bottom (and the top when lid)."""
+    lo, hi = _split(box, dim)
+    pad = layers * dx
+    outer_hi = hi + pad
+    if not lid:
+        outer_hi[dim - 1] = hi[dim - 1]
+    pts = lattice(lo - pad, outer_hi, dx)
+    inside = np.all((pts > lo) & (pts < hi), axis=1)
+    return pts[~inside]
+
+
+def rectangle_ghosts(box, layers: int, dx: float, dim: int) -> np.ndarray:
+    """A solid body: the lattice points of the box within `layers` of its faces."""
+    lo, hi = _split(box, dim)
+    pts = lattice(lo, hi, dx)
+    depth = np.minimum(pts - lo, hi - pts).min(axis=1)
+    return pts[depth < layers * dx]
+
+
+def polyline_ghosts(points, side: str, layers: int, dx: float) -> np.ndarray:
+    """Layers offset from a 2D polyline on one side; convex corners filled by arcs."""
+    pts = np.asarray(points, float)
+    sign = -1.0 if side == "right" else 1.0
+    out = []
+    normals = []
+    for a, b in zip(pts[:-1], pts[1:]):
+        t = b - a
+        length = np.linalg.norm(t)
+        t /= length
+        nrm = sign * np.array([-t[1], t[0]])
+        normals.append(nrm)
+        m = max(1, int(round(length / dx)))
+        s = (np.arange(m) + 0.5) / m * length
+        for k in range(layers):
+            out.append(a + np.outer(s, t) + (k + 0.5) * dx * nrm)
+    for v, n0, n1 in zip(pts[1:-1], normals[:-1], normals[1:]):
+        a0, a1 = math.atan2(n0[1], n0[0]), math.atan2(n1[1], n1[0])
+        turn = (a1 - a0 + math.pi) % (2 * math.pi) - math.pi
+        for k in range(layers):
+            rad = (k + 0.5) * dx
+            m = int(abs(turn) * rad / dx)
+            for q in range(1, m + 1):
+                ang = a0 + turn * q / (m + 1)
+                out.append((v + rad * np.array([math.cos(ang), math.sin(ang)]))[None, :])
+    allp = np.concatenate(out)
+    # drop points that crowd one another at concave corners
+    keep = np.ones(len(allp), bool)
+    tree = cKDTree(allp)
+    for i, j in sorted(tree.query_pairs(0.5 * dx)):
+        if keep[i] and keep[j]:
+            keep[j] = False
+    return allp[keep]
+
+
+def _initial_pressure(block, pts, rho0, g_abs, dim, dx):
+    kind = block["pressure"]
+    if kind == "zero":
+        return np.zeros(len(pts))
+    if kind == "hydrostatic":
+        top = block["box"][2 * dim - 1] if block["surface"] is None else block["surface"]
+        return rho0 * g_abs * np.maximum(top - pts[:, dim - 1], 0.0)
+    lo, hi = _split(block["box"], dim)  # rotating_square
+    side = hi[0] - lo[0]
+    omega = block["angular_velocity"]
+    return rotating_square_pressure(pts[:, 0] - lo[0], pts[:, 1] - lo[1], side, omega, rho0)
+
+
+def rotating_square_pressure(xs, ys, side, omega, rho, terms: int = 60):
+    """Series solution of lap p = 2 rho omega^2, p = 0 on the edges (numerics §11); xs, ys from
+    the square's lower-left corner."""
+    p = np.zeros_like(np.asarray(xs, float))
+    for m in range(1, 2 * terms, 2):
+        sx = np.sin(m * math.pi * xs / side)
+        for n in range(1, 2 * terms, 2):
+            k2 = (m * math.pi / side) ** 2 + (n * math.pi / side) ** 2
+            p += -32.0 * omega**2 / (m * n * math.pi**2 * k2) * sx * np.sin(n * math.pi * ys / side)
+    return rho * p
+
+
+def sound_speed(cfg: dict) -> tuple[float, float]:
+    """(u_ref, c_w): c_w = mach_factor max(u_ref, sqrt(p_max/rho0)) unless given (eq. 9)."""
+    ph = cfg["physics"]
+    g_abs = float(np.linalg.norm(ph["gravity"]))
+    u_ref = ph["u_ref"]
+    if u_ref is None:
+        if g_abs == 0.0:
+            raise ConfigError(
+                "physics.u_ref = None: required when gravity is zero (it sets the"
+                " sound speed and the shifting Mach number)"
+            )
+        u_ref = math.sqrt(g_abs * cfg["case"]["reference_depth"])
+    c_w = ph["water"]["c0"]
+    if c_w is None:
+        c_w = ph["mach_factor"] * max(u_ref, math.sqrt(ph["p_max"] / ph["water"]["rho0"]))
+    return u_ref, c_w
+
+
+def spacing(cfg: dict) -> tuple[float, float]:
+    """(dx, h) [m]: dx = case.reference_depth / resolution.h_over_dx, h = smoothing_ratio dx
+    (numerics §1)."""
+    dx = cfg["case"]["reference_depth"] / cfg["resolution"]["h_over_dx"]
+    return dx, cfg["resolution"]["smoothing_ratio"] * dx
+
+
+def scheme_viscosity(cfg: dict) -> float:
+    """Kinematic viscosity [m^2/s] of the scheme's artificial viscosity in water (numerics §2)."""
+    return kinematic_viscosity(
+        cfg["scheme"]["alpha"], spacing(cfg)[1], sound_speed(cfg)[1], cfg["case"]["dim"]
+    )
+
+
+def paddle_signal(cfg: dict, g_abs: float, source: str | None = None):
+    """The case's wave-maker signal (None without one); record errors become ConfigErrors.
+    `source` overrides wavemaker.source (the wavemaker CLI); only without it, i.e. for a run,
+    must a file record cover case.end_time."""
+    wm = cfg["wavemaker"]
+    if (source or wm["source"]) == "none":
+        return None
+    case_dir = Path(cfg.get("_source", "case.yaml")).parent
+    try:
+        sig = paddle.from_config(
+            wm, cfg["case"]["reference_depth"], g_abs, case_dir, source, scheme_viscosity(cfg)
+        )
+        if isinstance(sig, paddle.FileSignal) and source is None:
+            sig.require(cfg["case"]["end_time"])
+    except paddle.WaveMakerError as exc:
+        key, value = ("file", wm["file"]) if wm["source"] == "file" else ("source", wm["source"])
+        raise ConfigError(f"wavemaker.{key} = {value!r}: {exc}") from None
+    return sig
+
+
+def _walls(cfg: dict, dx: float, dim: int, signal):
+    """Ghost points and body index of every wall, the walls, and the solid boxes (no fluid
+    inside) (numerics §8)."""
+    ghost_pts, ghost_body, walls, solids = [], [], [], []
+    for b, w in enumerate(cfg["walls"]):
+        if w["type"] == "tank":
+            pts = tank_ghosts(w["box"], w["layers"], w["lid"], dx, dim)
+        elif w["type"] == "rectangle":
+            pts = rectangle_ghosts(w["box"], w["layers"], dx, dim)
+            solids.append(_split(w["box"], dim))
+        else:
+            if dim != 2:
+                raise ConfigError(f"walls[{b}].type = 'polyline': only available in 2D")
+            pts = polyline_ghosts(w["points"], w["side"], w["layers"], dx)
+        ghost_pts.append(pts)
+        ghost_body.append(np.full(len(pts), b))
+        walls.append(
+            Wall(
+                w["name"],
+                motion.from_config(w["motion"], dim, signal, cfg["case"]["end_time"]),
+                w["force"],
+                w["motion"]["type"] == "wavemaker",
+            )
+        )
+    ghosts = np.concatenate(ghost_pts) if ghost_pts else np.zeros((0, dim))
+    bodies = np.concatenate(ghost_body) if ghost_body else np.zeros(0, int)
+    return ghosts, bodies, walls, solids
+
+
+def _fluid_block(
+    f: int,
+    blk: dict,
+    dx: float,
+    dim: int,
+    phases: list,
+    g_abs: float,
+    ghosts: np.ndarray,
+    solids: list,
+):
+    """Positions, velocities, densities and phase of one fluid block's particles."""
+    if blk["pressure"] == "rotating_square" and dim != 2:
+        raise ConfigError(f"fluid[{f}].pressure = 'rotating_square': only available in 2D")
+    lo, hi = _split(blk["box"], dim)
+    pts = lattice(lo, hi, dx)
+    for slo, shi in solids:  # no fluid inside solid bodies
+        pts = pts[~np.all((pts > slo) & (pts < shi), axis=1)]
+    if len(ghosts):  # nor on top of any ghost
+        dist, _ = cKDTree(ghosts).query(pts)
+        pts = pts[dist > 0.5 * dx]
+    k = PHASES.index(blk["phase"])
+    ph = phases[k]
+    p0 = _initial_pressure(blk, pts, ph.rho0, g_abs, dim, dx)
+    vel = np.tile(np.asarray(blk["velocity"], float), (len(pts), 1))
+    omega = blk["angular_velocity"]
+    if omega:
+        rel = pts - 0.5 * (lo + hi)
+        vel[:, 0] += -omega * rel[:, -1]  # rotation in the plane of x and the vertical
+        vel[:, -1] += omega * rel[:, 0]
+    rho = eos.density_numpy(p0, ph.rho0, ph.c0, ph.gamma)
+    return pts, vel, rho, np.full(len(pts), k)
+
+
+def _particle_arrays(cfg, dx, dim, phases, g_abs, ghosts, bodies, solids) -> dict:
+    """Host arrays of every particle, fluid first, then ghosts (the persistent fields)."""
+    blocks = [
+        _fluid_block(f, blk, dx, dim, phases, g_abs, ghosts, solids)
+        for f, blk in enumerate(cfg["fluid"])
+    ]
+    fpos, fvel, frho, fphase = (np.concatenate([b[k] for b in blocks]) for k in range(4))
+    nf, ng = len(fpos), len(ghosts)
+    if nf == 0:
+        raise ConfigError("fluid = []: the fluid blocks hold no particle at this resolution")
+    vol = dx**dim
+    arrays = {
+        "pos": np.concatenate([fpos, ghosts]),
+        "vel": np.concatenate([fvel, np.zeros((ng, dim))]),
+        "rho": np.concatenate([frho, np.full(ng, phases[WATER].rho0)]),
+        "mass": np.concatenate([frho * vol, np.full(ng, vol)]),
+        "kind": np.concatenate([np.full(nf, FLUID), np.full(ng, WALL)]).astype(np.int32),
+        "phase": np.concatenate([fphase, np.zeros(ng, int)]).astype(np.int32),
+        "body": np.concatenate([np.full(nf, -1), bodies]).astype(np.int32),
+    }
+    arrays["pos_init"] = arrays["pos"].copy()
+    arrays["pid"] = np.arange(nf + ng, dtype=np.int32)
+    return arrays
+
+
+def _domain(cfg: dict, arrays: dict, h: float, walls: list, dim: int):
+    """The box particles must stay in: runtime.domain, or the particles' bounding box widened
+    for splashes and the stroke of moving walls."""
+    if cfg["runtime"]["domain"] is not None:
+        lo, hi = _split(cfg["runtime"]["domain"], dim)
+        outside = ~np.all((arrays["pos"] > lo) & (arrays["pos"] < hi), axis=1)
+        if outside.any():
+            raise ConfigError(
+                f"runtime.domain = {cfg['runtime']['domain']}: {outside.sum()} "
+                "particles (fluid or walls) start outside it"
+            )
+        return lo, hi
+    lo, hi = arrays["pos"].min(axis=0), arrays["pos"].max(axis=0)
+    span = hi - lo
+    lo = lo - 0.1 * span - 2 * h
+    hi = hi + 0.1 * span + 2 * h
+    hi[dim - 1] += span[dim - 1]  # room for splashes above the walls
+    for w in walls:  # room for the stroke of moving walls
+        lo, hi = lo - w.motion.extent, hi + w.motion.extent
+    return lo, hi
+
+
+def shifting_on(scheme: dict) -> bool:
+    """scheme.shifting, `auto` resolved: on with TIC (delta+-SPH), off without (numerics §5)."""
+    return bool(scheme["tic"] if scheme["shifting"] == "auto" else scheme["shifting"])
+
+
+def _scheme(cfg: dict, h: float, dx: float, mach: float) -> Scheme:
+    s = cfg["scheme"]
+    shifting = shifting_on(s)
+    return Scheme(
+        delta=s["delta"],
+        alpha=s["alpha"],
+        tic=bool(s["tic"]),
+        shifting=shifting,
+        cfl=s["cfl"],
+        shift_prefactor=s["shift_coefficient"] * s["cfl"] * mach * h**2,
+        shift_R=s["shift_R"],
+        shift_n=s["shift_n"],
+        shift_cap=s["shift_cap"] * dx,
+        lambda_surface=s["lambda_surface"],
+        lambda_interior=s["lambda_interior"],
+        lambda_splash=s["lambda_splash"],
+    )
+
+
+def fluid_mid_span(cfg: dict) -> float:
+    """3D: the middle of the fluid blocks' extent along y (0 in 2D)."""
+    dim = cfg["case"]["dim"]
+    if dim != 3 or not cfg["fluid"]:
+        return 0.0
+    lo = min(b["box"][1] for b in cfg["fluid"])
+    hi = max(b["box"][1 + dim] for b in cfg["fluid"])
+    return 0.5 * (lo + hi)
+
+
+def build(cfg: dict) -> Case:
+    """The case of a validated config (config.load_case)."""
+    dim, depth = cfg["case"]["dim"], cfg["case"]["reference_depth"]
+    dx, h = spacing(cfg)
+    u_ref, c_w = sound_speed(cfg)
+    phys = cfg["physics"]
+    phases = [
+        Phase(phys["water"]["rho0"], phys["water"]["gamma"], c_w),
+        Phase(phys["air"]["rho0"], phys["air"]["gamma"], phys["air"]["c0"]),
+    ]
+    g = np.asarray(phys["gravity"], float)
+    g_abs = float(np.linalg.norm(g))
+    ghosts, bodies, walls, solids = _walls(cfg, dx, dim, paddle_signal(cfg, g_abs))
+    arrays = _particle_arrays(cfg, dx, dim, phases, g_abs, ghosts, bodies, solids)
+    lo, hi = _domain(cfg, arrays, h, walls, dim)
+    nf = int(np.count_nonzero(arrays["kind"] == FLUID))
+    c_max = max(phases[k].c0 for k in np.unique(arrays["phase"][:nf]))
+    absorbers = [dict(r, alpha=region_alpha(r, dim, h, c_w)) for r in cfg["absorbers"]]
+    scheme = _scheme(cfg, h, dx, u_ref / c_max)
+    pr = cfg["probes"]
+    return Case(
+        name=cfg["case"]["name"],
+        dim=dim,
+        end_time=cfg["case"]["end_time"],
+        reference_depth=depth,
+        dx=dx,
+        h=h,
+        arrays=arrays,
+        phases=phases,
+        gravity=g,
+        u_ref=u_ref,
+        c_max=c_max,
+        mach=u_ref / c_max,
+        viscosity=kinematic_viscosity(scheme.alpha, h, c_w, dim),
+        scheme=scheme,
+        absorbers=absorbers,
+        alpha_max=max([scheme.alpha] + [r["alpha"] for r in absorbers]),
+        walls=walls,
+        probes=pr,
+        still_water_level=depth if pr["still_water_level"] is None else pr["still_water_level"],
+        mid_span=fluid_mid_span(cfg),
+        output=dict(cfg["output"]),
+        runtime=dict(cfg["runtime"]),
+        domain_lo=lo,
+        domain_hi=hi,
+        counts={"fluid": nf, "ghost": len(ghosts), "total": len(arrays["pos"])},
+    )

@@ -1,0 +1,1 @@
+"""Calibration tools around a run (not part of the time loop)."""
