@@ -54,527 +54,245 @@ class ListOf:
     default: list = field(default_factory=list)
 
 
-MOTION = Section(
-    {
-        "type": Key(
-            "fixed",
-            "-",
-            "prescribed rigid motion of the wall",
-            "str",
-            choices=("fixed", "sine", "wavemaker"),
-        ),
-        "amplitude": Key(
-            [0.0, 0.0], "m", "sine: displacement amplitude per axis", "vector", length="dim"
-        ),
-        "period": Key(1.0, "s", "sine: period", min=0.0, open_min=True),
-        "phase": Key(0.0, "rad", "sine: phase at t = 0"),
-        "ramp": Key(0.0, "s", "sine: length of a smooth start-up ramp (0 = none)", min=0.0),
-    },
-    "motion of a wall body: x(t) = x0 + d(t); wavemaker = the paddle x_p(t) of the `wavemaker`"
-    " section, along x",
-)
+# The schema, one key per line (default, unit, meaning, type and range side by side).
+# fmt: off
+MOTION = Section({
+    "type": Key("fixed", "-", "prescribed rigid motion of the wall", "str",
+                choices=("fixed", "sine", "wavemaker")),
+    "amplitude": Key([0.0, 0.0], "m", "sine: displacement amplitude per axis", "vector", length="dim"),
+    "period": Key(1.0, "s", "sine: period", min=0.0, open_min=True),
+    "phase": Key(0.0, "rad", "sine: phase at t = 0"),
+    "ramp": Key(0.0, "s", "sine: length of a smooth start-up ramp (0 = none)", min=0.0),
+}, "motion of a wall body: x(t) = x0 + d(t); wavemaker = the paddle x_p(t) of the `wavemaker`"
+   " section, along x")
 
-WALL = Section(
-    {
-        "name": Key("wall", "-", "body name (used in outputs)", "str"),
-        "type": Key(
-            _REQUIRED,
-            "-",
-            "tank: open box around `box`; rectangle: solid body filling `box`;"
-            " polyline: ghost layers on one side of `points`",
-            "str",
-            choices=("tank", "rectangle", "polyline"),
-        ),
-        "box": Key(
-            None,
-            "m",
-            "[x0, y0, x1, y1]: tank inner (fluid-side) box, or the solid rectangle",
-            "box",
-            nullable=True,
-        ),
-        "lid": Key(False, "-", "tank: also close the top", "bool"),
-        "points": Key(None, "m", "polyline vertices [[x, y], ...]", "points", nullable=True),
-        "side": Key(
-            "right",
-            "-",
-            "polyline: side (walking from first to last point) that holds the ghost layers",
-            "str",
-            choices=("left", "right"),
-        ),
-        "layers": Key(
-            4, "-", "ghost layers (>= 4 fills the kernel support of h = 2dx)", "int", min=1, max=20
-        ),
-        "motion": MOTION,
-        "force": Key(
-            False, "-", "log the force per unit width on this body (probes/forces.csv)", "bool"
-        ),
-    },
-    "wall bodies made of fixed ghost particles (numerics §8)",
-)
+WALL = Section({
+    "name": Key("wall", "-", "body name (used in outputs)", "str"),
+    "type": Key(_REQUIRED, "-", "tank: open box around `box`; rectangle: solid body filling `box`;"
+                " polyline: ghost layers on one side of `points`", "str",
+                choices=("tank", "rectangle", "polyline")),
+    "box": Key(None, "m", "[x0, y0, x1, y1]: tank inner (fluid-side) box, or the solid rectangle",
+               "box", nullable=True),
+    "lid": Key(False, "-", "tank: also close the top", "bool"),
+    "points": Key(None, "m", "polyline vertices [[x, y], ...]", "points", nullable=True),
+    "side": Key("right", "-", "polyline: side (walking from first to last point) that holds the"
+                " ghost layers", "str", choices=("left", "right")),
+    "layers": Key(4, "-", "ghost layers (>= 4 fills the kernel support of h = 2dx)", "int", min=1,
+                  max=20),
+    "motion": MOTION,
+    "force": Key(False, "-", "log the force per unit width on this body (probes/forces.csv)",
+                 "bool"),
+}, "wall bodies made of fixed ghost particles (numerics §8)")
 
-FLUID = Section(
-    {
-        "name": Key("fluid", "-", "block name", "str"),
-        "box": Key(
-            _REQUIRED, "m", "[x0, y0, x1, y1] filled with particles on the dx lattice", "box"
-        ),
-        "phase": Key(
-            "water",
-            "-",
-            "phase of the block (only water: the air phase is not yet runnable)",
-            "str",
-            choices=("water",),
-        ),
-        "pressure": Key(
-            "hydrostatic",
-            "-",
-            "initial pressure: zero, hydrostatic below `surface`, or the"
-            " rotating-square series solution (numerics §11)",
-            "str",
-            choices=("zero", "hydrostatic", "rotating_square"),
-        ),
-        "surface": Key(
-            None, "m", "hydrostatic: free-surface level (default: top of the box)", nullable=True
-        ),
-        "velocity": Key([0.0, 0.0], "m/s", "initial uniform velocity", "vector", length="dim"),
-        "angular_velocity": Key(
-            0.0,
-            "rad/s",
-            "initial rigid rotation about the box centre in the plane"
-            " of x and the vertical axis (counter-clockwise positive)",
-        ),
-    },
-    "fluid blocks",
-)
+FLUID = Section({
+    "name": Key("fluid", "-", "block name", "str"),
+    "box": Key(_REQUIRED, "m", "[x0, y0, x1, y1] filled with particles on the dx lattice", "box"),
+    "phase": Key("water", "-", "phase of the block (only water: the air phase is not yet runnable)", "str",
+                 choices=("water",)),
+    "pressure": Key("hydrostatic", "-", "initial pressure: zero, hydrostatic below `surface`, or the"
+                    " rotating-square series solution (numerics §11)", "str",
+                    choices=("zero", "hydrostatic", "rotating_square")),
+    "surface": Key(None, "m", "hydrostatic: free-surface level (default: top of the box)",
+                   nullable=True),
+    "velocity": Key([0.0, 0.0], "m/s", "initial uniform velocity", "vector", length="dim"),
+    "angular_velocity": Key(0.0, "rad/s", "initial rigid rotation about the box centre in the plane"
+                            " of x and the vertical axis (counter-clockwise positive)"),
+}, "fluid blocks")
 
-PRESSURE_PROBE = Section(
-    {
-        "name": Key(_REQUIRED, "-", "column name in probes/pressure.csv", "str"),
-        "position": Key(None, "m", "probe point [x, y]", "vector", nullable=True, length="dim"),
-        "segment": Key(
-            None,
-            "m",
-            "sensor face [[x0, y0], [x1, y1]]: pressure averaged over it",
-            "points",
-            nullable=True,
-        ),
-        "samples": Key(5, "-", "segment: sample points averaged", "int", min=1, max=200),
-    },
-    "point or segment pressure probes (Shepard interpolation of the fluid)",
-)
+PRESSURE_PROBE = Section({
+    "name": Key(_REQUIRED, "-", "column name in probes/pressure.csv", "str"),
+    "position": Key(None, "m", "probe point [x, y]", "vector", nullable=True, length="dim"),
+    "segment": Key(None, "m", "sensor face [[x0, y0], [x1, y1]]: pressure averaged over it",
+                   "points", nullable=True),
+    "samples": Key(5, "-", "segment: sample points averaged", "int", min=1, max=200),
+}, "point or segment pressure probes (Shepard interpolation of the fluid)")
 
-FRONT_PROBE = Section(
-    {
-        "name": Key("front", "-", "column name in probes/front.csv", "str"),
-        "bottom": Key(0.0, "m", "bottom level the front runs along"),
-        "band": Key(
-            None,
-            "m",
-            "height of the band above the bottom searched (default 2 dx)",
-            nullable=True,
-            min=0.0,
-            open_min=True,
-        ),
-        "origin": Key(0.0, "m", "x the front is measured from (column's back wall)"),
-        "min_neighbours": Key(
-            8,
-            "-",
-            "fluid neighbours in its kernel support a particle needs to"
-            " count (drops are ignored; a 3D sheet has ~4x the neighbours of a 2D"
-            " line)",
-            "int",
-            min=0,
-        ),
-    },
-    "surge-front position: largest x of connected fluid near the bottom",
-)
+FRONT_PROBE = Section({
+    "name": Key("front", "-", "column name in probes/front.csv", "str"),
+    "bottom": Key(0.0, "m", "bottom level the front runs along"),
+    "band": Key(None, "m", "height of the band above the bottom searched (default 2 dx)",
+                nullable=True, min=0.0, open_min=True),
+    "origin": Key(0.0, "m", "x the front is measured from (column's back wall)"),
+    "min_neighbours": Key(8, "-", "fluid neighbours in its kernel support a particle needs to"
+                          " count (drops are ignored; a 3D sheet has ~4x the neighbours of a 2D"
+                          " line)", "int", min=0),
+}, "surge-front position: largest x of connected fluid near the bottom")
 
-GAUGE = Section(
-    {
-        "name": Key(_REQUIRED, "-", "column name in probes/gauges.csv", "str"),
-        "x": Key(_REQUIRED, "m", "gauge position along the flume"),
-        "bottom": Key(
-            0.0, "m", "bed level under the gauge (the water column is traced up from it)"
-        ),
-        "top": Key(
-            None,
-            "m",
-            "highest level searched (default: still water + reference depth)",
-            nullable=True,
-        ),
-        "y": Key(
-            None,
-            "m",
-            "3D only: spanwise position (default: the middle of the fluid blocks' span)",
-            nullable=True,
-        ),
-    },
-    "wave gauges: free-surface elevation above still water (numerics §10)",
-)
+GAUGE = Section({
+    "name": Key(_REQUIRED, "-", "column name in probes/gauges.csv", "str"),
+    "x": Key(_REQUIRED, "m", "gauge position along the flume"),
+    "bottom": Key(0.0, "m", "bed level under the gauge (the water column is traced up from it)"),
+    "top": Key(None, "m", "highest level searched (default: still water + reference depth)",
+               nullable=True),
+    "y": Key(None, "m", "3D only: spanwise position (default: the middle of the fluid blocks'"
+             " span)", nullable=True),
+}, "wave gauges: free-surface elevation above still water (numerics §10)")
 
-VELOCITY_PROBE = Section(
-    {
-        "name": Key(
-            _REQUIRED, "-", "column prefix in probes/velocity.csv (<name>_u, <name>_v)", "str"
-        ),
-        "position": Key(_REQUIRED, "m", "probe point", "vector", length="dim"),
-    },
-    "velocity probes: Shepard interpolation of the water velocity",
-)
+VELOCITY_PROBE = Section({
+    "name": Key(_REQUIRED, "-", "column prefix in probes/velocity.csv (<name>_u, <name>_v)", "str"),
+    "position": Key(_REQUIRED, "m", "probe point", "vector", length="dim"),
+}, "velocity probes: Shepard interpolation of the water velocity")
 
-REGION = Section(
-    {
-        "name": Key(_REQUIRED, "-", "column name", "str"),
-        "box": Key(_REQUIRED, "m", "[x0, y0, x1, y1]", "box"),
-    },
-    "a box over which water particles are summed",
-)
+REGION = Section({
+    "name": Key(_REQUIRED, "-", "column name", "str"),
+    "box": Key(_REQUIRED, "m", "[x0, y0, x1, y1]", "box"),
+}, "a box over which water particles are summed")
 
-ABSORBER = Section(
-    {
-        "name": Key("absorber", "-", "region name", "str"),
-        "box": Key(_REQUIRED, "m", "[x0, y0, x1, y1] of the region", "box"),
-        "alpha": Key(0.6, "-", "artificial viscosity coefficient inside (numerics §6)", min=0.0),
-        "nu": Key(
-            None,
-            "m^2/s",
-            "kinematic viscosity inside instead of alpha: alpha = 2 (d + 2) nu /"
-            " (h c_w), the same absorption at every resolution (null: use alpha)",
-            nullable=True,
-            min=0.0,
-            open_min=True,
-        ),
-        "delta": Key(
-            None,
-            "-",
-            "density diffusion coefficient inside (default: scheme.delta)",
-            nullable=True,
-            min=0.0,
-        ),
-        "ramp": Key(
-            "none",
-            "-",
-            "direction along which alpha (and delta) rise from the scheme's values"
-            " to the region's over ramp_length from the box edge it enters through",
-            "str",
-            choices=("none", "+x", "-x", "+y", "-y"),
-        ),
-        "ramp_length": Key(0.0, "m", "length of the ramp (0 = whole box)", min=0.0),
-    },
-    "damping regions that override alpha (and delta): wave absorber, sponge layer",
-)
+ABSORBER = Section({
+    "name": Key("absorber", "-", "region name", "str"),
+    "box": Key(_REQUIRED, "m", "[x0, y0, x1, y1] of the region", "box"),
+    "alpha": Key(0.6, "-", "artificial viscosity coefficient inside (numerics §6)", min=0.0),
+    "nu": Key(None, "m^2/s", "kinematic viscosity inside instead of alpha: alpha = 2 (d + 2) nu /"
+              " (h c_w), the same absorption at every resolution (null: use alpha)",
+              nullable=True, min=0.0, open_min=True),
+    "delta": Key(None, "-", "density diffusion coefficient inside (default: scheme.delta)",
+                 nullable=True, min=0.0),
+    "ramp": Key("none", "-", "direction along which alpha (and delta) rise from the scheme's values"
+                " to the region's over ramp_length from the box edge it enters through", "str",
+                choices=("none", "+x", "-x", "+y", "-y")),
+    "ramp_length": Key(0.0, "m", "length of the ramp (0 = whole box)", min=0.0),
+}, "damping regions that override alpha (and delta): wave absorber, sponge layer")
 
-PADDLE_REGULAR = Section(
-    {
-        "height": Key(0.1, "m", "target wave height H", min=0.0, open_min=True),
-        "period": Key(1.5, "s", "wave period T", min=0.0, open_min=True),
-        "ramp": Key(3.0, "s", "start-up ramp (quintic smoothstep)", min=0.0),
-        "second_order": Key(
-            False, "-", "add Madsen's (1971) second-order stroke correction", "bool"
-        ),
-        "target_x": Key(
-            None,
-            "m",
-            "x where the wave has `height`: the stroke also makes up the decay"
-            " the scheme's artificial viscosity gives on the way there, exp(2 nu k^2 x /"
-            " c_g), nu = alpha h c_w / (2 (d + 2)) (null: `height` at the paddle)",
-            nullable=True,
-            min=0.0,
-        ),
-    },
-    "regular wave from linear piston theory (numerics §9)",
-)
+PADDLE_REGULAR = Section({
+    "height": Key(0.1, "m", "target wave height H", min=0.0, open_min=True),
+    "period": Key(1.5, "s", "wave period T", min=0.0, open_min=True),
+    "ramp": Key(3.0, "s", "start-up ramp (quintic smoothstep)", min=0.0),
+    "second_order": Key(False, "-", "add Madsen's (1971) second-order stroke correction", "bool"),
+    "target_x": Key(None, "m", "x where the wave has `height`: the stroke also makes up the decay"
+                    " the scheme's artificial viscosity gives on the way there, exp(2 nu k^2 x /"
+                    " c_g), nu = alpha h c_w / (2 (d + 2)) (null: `height` at the paddle)",
+                    nullable=True, min=0.0),
+}, "regular wave from linear piston theory (numerics §9)")
 
-PADDLE_FOCUSED = Section(
-    {
-        "focus_x": Key(12.45, "m", "focus position x_f (from the piston's home)"),
-        "focus_time": Key(18.6, "s", "focus time t_f", min=0.0),
-        "crest": Key(
-            0.1, "m", "linear crest amplitude at the focus, A_f = sum a_n", min=0.0, open_min=True
-        ),
-        "f_min": Key(0.4, "Hz", "lowest component frequency", min=0.0, open_min=True),
-        "f_max": Key(1.1, "Hz", "highest component frequency", min=0.0, open_min=True),
-        "components": Key(
-            32, "-", "number of components (equally spaced in frequency)", "int", min=1, max=4096
-        ),
-        "spectrum": Key(
-            "jonswap",
-            "-",
-            "amplitude shape a_n",
-            "str",
-            choices=("constant_amplitude", "constant_steepness", "jonswap"),
-        ),
-        "f_peak": Key(
-            None,
-            "Hz",
-            "jonswap: peak frequency (default: band centre)",
-            nullable=True,
-            min=0.0,
-            open_min=True,
-        ),
-        "gamma": Key(3.3, "-", "jonswap: peak enhancement", min=1.0),
-        "ramp_up": Key(2.0, "s", "taper at the start", min=0.0),
-        "ramp_down": Key(2.0, "s", "taper at the end of `duration`", min=0.0),
-        "duration": Key(
-            None,
-            "s",
-            "time the paddle comes to rest (null = never)",
-            nullable=True,
-            min=0.0,
-            open_min=True,
-        ),
-    },
-    "focused wave group (numerics §9)",
-)
+PADDLE_FOCUSED = Section({
+    "focus_x": Key(12.45, "m", "focus position x_f (from the piston's home)"),
+    "focus_time": Key(18.6, "s", "focus time t_f", min=0.0),
+    "crest": Key(0.1, "m", "linear crest amplitude at the focus, A_f = sum a_n", min=0.0,
+                 open_min=True),
+    "f_min": Key(0.4, "Hz", "lowest component frequency", min=0.0, open_min=True),
+    "f_max": Key(1.1, "Hz", "highest component frequency", min=0.0, open_min=True),
+    "components": Key(32, "-", "number of components (equally spaced in frequency)", "int",
+                      min=1, max=4096),
+    "spectrum": Key("jonswap", "-", "amplitude shape a_n", "str",
+                    choices=("constant_amplitude", "constant_steepness", "jonswap")),
+    "f_peak": Key(None, "Hz", "jonswap: peak frequency (default: band centre)", nullable=True,
+                  min=0.0, open_min=True),
+    "gamma": Key(3.3, "-", "jonswap: peak enhancement", min=1.0),
+    "ramp_up": Key(2.0, "s", "taper at the start", min=0.0),
+    "ramp_down": Key(2.0, "s", "taper at the end of `duration`", min=0.0),
+    "duration": Key(None, "s", "time the paddle comes to rest (null = never)", nullable=True,
+                    min=0.0, open_min=True),
+}, "focused wave group (numerics §9)")
 
-SCHEMA = Section(
-    {
-        "case": Section(
-            {
-                "name": Key("case", "-", "case name (default output folder runs/<name>)", "str"),
-                "description": Key("", "-", "free text", "str"),
-                "dim": Key(2, "-", "space dimension", "int", choices=(2, 3)),
-                "end_time": Key(1.0, "s", "simulated end time", min=0.0, open_min=True),
-                "reference_depth": Key(
-                    1.0,
-                    "m",
-                    "reference depth H: sets dx = H / resolution.h_over_dx",
-                    min=0.0,
-                    open_min=True,
-                ),
-            }
-        ),
-        "resolution": Section(
-            {
-                "h_over_dx": Key(
-                    25.0, "-", "H/dx, particles per reference depth (CLI --resolution)", min=1.0
-                ),
-                "smoothing_ratio": Key(2.0, "-", "h/dx (numerics §1: 2)", min=1.0, max=3.0),
-            }
-        ),
-        "physics": Section(
-            {
-                "gravity": Key(
-                    [0.0, -9.81], "m/s^2", "body acceleration g", "vector", length="dim"
-                ),
-                "u_ref": Key(
-                    None,
-                    "m/s",
-                    "largest expected flow speed; default sqrt(g H)",
-                    nullable=True,
-                    min=0.0,
-                    open_min=True,
-                ),
-                "p_max": Key(0.0, "Pa", "largest expected impact pressure (eq. 9)", min=0.0),
-                "mach_factor": Key(
-                    10.0, "-", "c_w = mach_factor * max(u_ref, sqrt(p_max/rho0)) (eq. 9)", min=1.0
-                ),
-                "water": Section(
-                    {
-                        "rho0": Key(1000.0, "kg/m^3", "reference density", min=0.0, open_min=True),
-                        "gamma": Key(7.0, "-", "Tait exponent (eq. 4)", min=1.0),
-                        "c0": Key(
-                            None,
-                            "m/s",
-                            "artificial sound speed; default from the Mach rule",
-                            nullable=True,
-                            min=0.0,
-                            open_min=True,
-                        ),
-                    }
-                ),
-                "air": Section(
-                    {
-                        "rho0": Key(1.29, "kg/m^3", "reference density", min=0.0, open_min=True),
-                        "gamma": Key(1.4, "-", "Tait exponent (eq. 4)", min=1.0),
-                        "c0": Key(340.0, "m/s", "sound speed", min=0.0, open_min=True),
-                    }
-                ),
-            }
-        ),
-        "scheme": Section(
-            {
-                "tic": Key(
-                    True,
-                    "-",
-                    "tensile instability control (eq. 11); false = classic delta-SPH",
-                    "bool",
-                ),
-                "delta": Key(0.1, "-", "density diffusion coefficient (eq. 1)", min=0.0),
-                "alpha": Key(0.02, "-", "artificial viscosity coefficient (eq. 1)", min=0.0),
-                "cfl": Key(
-                    1.25,
-                    "-",
-                    "CFL number for dt = CFL h / c (eq. 10)",
-                    min=0.0,
-                    max=2.0,
-                    open_min=True,
-                ),
-                "shifting": Key(
-                    "auto",
-                    "-",
-                    "delta+ particle shifting (eq. 1, numerics §5): true, false, or"
-                    " auto = on with TIC (delta+-SPH), off without (classic delta-SPH of"
-                    " Marrone et al. 2011, the paper's Fig. 14 comparison)",
-                    "auto_bool",
-                ),
-                "shift_coefficient": Key(
-                    1.0,
-                    "-",
-                    "multiplier on the seed paper's shifting prefactor (2 = Sun et al. 2017)",
-                    min=0.0,
-                ),
-                "shift_R": Key(0.2, "-", "shifting R", min=0.0),
-                "shift_n": Key(4, "-", "shifting exponent n", "int", min=1, max=8),
-                "shift_cap": Key(
-                    0.05, "dx", "largest shift per step, as a fraction of dx", min=0.0
-                ),
-                "lambda_surface": Key(
-                    0.2, "-", "lambda <= this: free surface (numerics §4)", min=0.0, max=1.0
-                ),
-                "lambda_interior": Key(0.75, "-", "lambda > this: interior", min=0.0, max=1.5),
-                "lambda_splash": Key(
-                    0.4, "-", "lambda < this: splash particle, not shifted", min=0.0, max=1.0
-                ),
-            }
-        ),
-        "fluid": ListOf(FLUID, "fluid blocks"),
-        "walls": ListOf(WALL, "wall bodies"),
-        "wavemaker": Section(
-            {
-                "source": Key(
-                    "none",
-                    "-",
-                    "paddle motion for walls with motion type wavemaker",
-                    "str",
-                    choices=("none", "file", "regular", "focused"),
-                ),
-                "depth": Key(
-                    None,
-                    "m",
-                    "still-water depth for the linear theory (default case.reference_depth)",
-                    nullable=True,
-                    min=0.0,
-                    open_min=True,
-                ),
-                "file": Key(
-                    None,
-                    "-",
-                    "file: CSV record (t [s], x [m]), relative to the case file",
-                    "str",
-                    nullable=True,
-                ),
-                "regular": PADDLE_REGULAR,
-                "focused": PADDLE_FOCUSED,
-            },
-            "piston wave maker (numerics §9); python -m taichi_sph.wavemaker writes it to CSV",
-        ),
-        "absorbers": ListOf(ABSORBER, "damping regions (numerics §6)"),
-        "probes": Section(
-            {
-                "pressure": ListOf(PRESSURE_PROBE),
-                "front": ListOf(FRONT_PROBE),
-                "gauges": ListOf(GAUGE),
-                "velocity": ListOf(VELOCITY_PROBE),
-                "green_water": ListOf(
-                    REGION,
-                    "green water: water volume per unit width [m^3/m] in the box"
-                    " (above a deck: numerics §10) -> probes/green_water.csv",
-                ),
-                "regions": ListOf(
-                    REGION,
-                    "water volume, particle count and free-surface count in the box"
-                    " (voids under a deck) -> probes/regions.csv",
-                ),
-                "still_water_level": Key(
-                    None,
-                    "m",
-                    "level the gauges measure elevation from (default case.reference_depth)",
-                    nullable=True,
-                ),
-                "void_radius": Key(
-                    0.0,
-                    "m",
-                    "diagnostics: free-surface particles closer than this to the"
-                    " fluid centroid are counted as interior voids (0 = off)",
-                    min=0.0,
-                ),
-            }
-        ),
-        "output": Section(
-            {
-                "dir": Key(
-                    None,
-                    "-",
-                    "run directory (default runs/<case.name>; CLI --out)",
-                    "str",
-                    nullable=True,
-                ),
-                "snapshot_interval": Key(
-                    0.1, "s", "VTK snapshot interval (0 = only first and last)", min=0.0
-                ),
-                "probe_interval": Key(
-                    0.0, "s", "probe sampling interval (0 = every step)", min=0.0
-                ),
-                "diagnostics_interval": Key(
-                    0.05, "s", "mass/energy/momentum diagnostics interval", min=0.0, open_min=True
-                ),
-                "checkpoint_interval": Key(
-                    0.5, "s", "checkpoint interval in simulated time (0 = off)", min=0.0
-                ),
-                "progress_interval": Key(
-                    2.0, "s (wall)", "progress line refresh interval", min=0.0
-                ),
-            }
-        ),
-        "runtime": Section(
-            {
-                "arch": Key(
-                    "cpu",
-                    "-",
-                    "Taichi backend (CLI --arch)",
-                    "str",
-                    choices=("cpu", "cuda", "vulkan", "auto"),
-                ),
-                "precision": Key(
-                    "f64",
-                    "-",
-                    "float type of all fields but positions (always f64)",
-                    "str",
-                    choices=("f32", "f64"),
-                ),
-                "reorder_every": Key(
-                    10,
-                    "steps",
-                    "reorder particle arrays by cell every N steps (0 = never)",
-                    "int",
-                    min=0,
-                ),
-                "threads": Key(0, "-", "CPU threads (0 = all cores)", "int", min=0),
-                "domain": Key(
-                    None,
-                    "m",
-                    "[x0, y0, x1, y1] particles must stay inside (default: walls' and"
-                    " fluid's bounding box, widened)",
-                    "box",
-                    nullable=True,
-                ),
-                "capacity_factor": Key(
-                    1.0, "-", "particle storage = factor x initial count", min=1.0
-                ),
-                "escaped": Key(
-                    "stop",
-                    "-",
-                    "a fluid particle that leaves the domain: stop the run with an"
-                    " error, or remove it (frozen where it left, out of every sum, counted in"
-                    " diagnostics.csv)",
-                    "str",
-                    choices=("stop", "remove"),
-                ),
-            }
-        ),
-    }
-)
+SCHEMA = Section({
+    "case": Section({
+        "name": Key("case", "-", "case name (default output folder runs/<name>)", "str"),
+        "description": Key("", "-", "free text", "str"),
+        "dim": Key(2, "-", "space dimension", "int", choices=(2, 3)),
+        "end_time": Key(1.0, "s", "simulated end time", min=0.0, open_min=True),
+        "reference_depth": Key(1.0, "m", "reference depth H: sets dx = H / resolution.h_over_dx",
+                               min=0.0, open_min=True),
+    }),
+    "resolution": Section({
+        "h_over_dx": Key(25.0, "-", "H/dx, particles per reference depth (CLI --resolution)",
+                         min=1.0),
+        "smoothing_ratio": Key(2.0, "-", "h/dx (numerics §1: 2)", min=1.0, max=3.0),
+    }),
+    "physics": Section({
+        "gravity": Key([0.0, -9.81], "m/s^2", "body acceleration g", "vector", length="dim"),
+        "u_ref": Key(None, "m/s", "largest expected flow speed; default sqrt(g H)",
+                     nullable=True, min=0.0, open_min=True),
+        "p_max": Key(0.0, "Pa", "largest expected impact pressure (eq. 9)", min=0.0),
+        "mach_factor": Key(10.0, "-", "c_w = mach_factor * max(u_ref, sqrt(p_max/rho0)) (eq. 9)",
+                           min=1.0),
+        "water": Section({
+            "rho0": Key(1000.0, "kg/m^3", "reference density", min=0.0, open_min=True),
+            "gamma": Key(7.0, "-", "Tait exponent (eq. 4)", min=1.0),
+            "c0": Key(None, "m/s", "artificial sound speed; default from the Mach rule",
+                      nullable=True, min=0.0, open_min=True),
+        }),
+        "air": Section({
+            "rho0": Key(1.29, "kg/m^3", "reference density", min=0.0, open_min=True),
+            "gamma": Key(1.4, "-", "Tait exponent (eq. 4)", min=1.0),
+            "c0": Key(340.0, "m/s", "sound speed", min=0.0, open_min=True),
+        }),
+    }),
+    "scheme": Section({
+        "tic": Key(True, "-", "tensile instability control (eq. 11); false = classic delta-SPH",
+                   "bool"),
+        "delta": Key(0.1, "-", "density diffusion coefficient (eq. 1)", min=0.0),
+        "alpha": Key(0.02, "-", "artificial viscosity coefficient (eq. 1)", min=0.0),
+        "cfl": Key(1.25, "-", "CFL number for dt = CFL h / c (eq. 10)", min=0.0, max=2.0,
+                   open_min=True),
+        "shifting": Key("auto", "-", "delta+ particle shifting (eq. 1, numerics §5): true, false, or"
+                        " auto = on with TIC (delta+-SPH), off without (classic delta-SPH of"
+                        " Marrone et al. 2011, the paper's Fig. 14 comparison)", "auto_bool"),
+        "shift_coefficient": Key(1.0, "-", "multiplier on the seed paper's shifting prefactor"
+                                 " (2 = Sun et al. 2017)", min=0.0),
+        "shift_R": Key(0.2, "-", "shifting R", min=0.0),
+        "shift_n": Key(4, "-", "shifting exponent n", "int", min=1, max=8),
+        "shift_cap": Key(0.05, "dx", "largest shift per step, as a fraction of dx", min=0.0),
+        "lambda_surface": Key(0.2, "-", "lambda <= this: free surface (numerics §4)", min=0.0, max=1.0),
+        "lambda_interior": Key(0.75, "-", "lambda > this: interior", min=0.0, max=1.5),
+        "lambda_splash": Key(0.4, "-", "lambda < this: splash particle, not shifted", min=0.0,
+                             max=1.0),
+    }),
+    "fluid": ListOf(FLUID, "fluid blocks"),
+    "walls": ListOf(WALL, "wall bodies"),
+    "wavemaker": Section({
+        "source": Key("none", "-", "paddle motion for walls with motion type wavemaker", "str",
+                      choices=("none", "file", "regular", "focused")),
+        "depth": Key(None, "m", "still-water depth for the linear theory (default"
+                     " case.reference_depth)", nullable=True, min=0.0, open_min=True),
+        "file": Key(None, "-", "file: CSV record (t [s], x [m]), relative to the case file", "str",
+                    nullable=True),
+        "regular": PADDLE_REGULAR,
+        "focused": PADDLE_FOCUSED,
+    }, "piston wave maker (numerics §9); python -m taichi_sph.wavemaker writes it to CSV"),
+    "absorbers": ListOf(ABSORBER, "damping regions (numerics §6)"),
+    "probes": Section({
+        "pressure": ListOf(PRESSURE_PROBE),
+        "front": ListOf(FRONT_PROBE),
+        "gauges": ListOf(GAUGE),
+        "velocity": ListOf(VELOCITY_PROBE),
+        "green_water": ListOf(REGION, "green water: water volume per unit width [m^3/m] in the box"
+                              " (above a deck: numerics §10) -> probes/green_water.csv"),
+        "regions": ListOf(REGION, "water volume, particle count and free-surface count in the box"
+                          " (voids under a deck) -> probes/regions.csv"),
+        "still_water_level": Key(None, "m", "level the gauges measure elevation from (default"
+                                 " case.reference_depth)", nullable=True),
+        "void_radius": Key(0.0, "m", "diagnostics: free-surface particles closer than this to the"
+                           " fluid centroid are counted as interior voids (0 = off)", min=0.0),
+    }),
+    "output": Section({
+        "dir": Key(None, "-", "run directory (default runs/<case.name>; CLI --out)", "str",
+                   nullable=True),
+        "snapshot_interval": Key(0.1, "s", "VTK snapshot interval (0 = only first and last)",
+                                 min=0.0),
+        "probe_interval": Key(0.0, "s", "probe sampling interval (0 = every step)", min=0.0),
+        "diagnostics_interval": Key(0.05, "s", "mass/energy/momentum diagnostics interval",
+                                    min=0.0, open_min=True),
+        "checkpoint_interval": Key(0.5, "s", "checkpoint interval in simulated time (0 = off)",
+                                   min=0.0),
+        "progress_interval": Key(2.0, "s (wall)", "progress line refresh interval", min=0.0),
+    }),
+    "runtime": Section({
+        "arch": Key("cpu", "-", "Taichi backend (CLI --arch)", "str",
+                    choices=("cpu", "cuda", "vulkan", "auto")),
+        "precision": Key("f64", "-", "float type of all fields but positions (always f64)", "str",
+                         choices=("f32", "f64")),
+        "reorder_every": Key(10, "steps", "reorder particle arrays by cell every N steps (0 = never)",
+                             "int", min=0),
+        "threads": Key(0, "-", "CPU threads (0 = all cores)", "int", min=0),
+        "domain": Key(None, "m", "[x0, y0, x1, y1] particles must stay inside (default: walls' and"
+                      " fluid's bounding box, widened)", "box", nullable=True),
+        "capacity_factor": Key(1.0, "-", "particle storage = factor x initial count", min=1.0),
+        "escaped": Key("stop", "-", "a fluid particle that leaves the domain: stop the run with an"
+                       " error, or remove it (frozen where it left, out of every sum, counted in"
+                       " diagnostics.csv)", "str", choices=("stop", "remove")),
+    }),
+})
+# fmt: on
 
 
 # --------------------------------------------------------------------------------------- checks
