@@ -165,3 +165,48 @@ def test_three_dimensional_case_defaults_and_two_dimensional_only_features():
     line = {**raw, "walls": [{"type": "polyline", "points": [[0, 0, 0], [1, 0, 0]]}]}
     with pytest.raises(ConfigError, match=r"walls\[0\].type.*only available in 2D"):
         build(resolve(line))
+
+
+def test_a_missing_required_key_says_required():
+    with pytest.raises(ConfigError) as err:
+        resolve(dict(base(), probes={"gauges": [{"x": 1.0}]}))
+    msg = str(err.value)
+    assert msg.startswith("probes.gauges[0].name: required") and "object at" not in msg
+
+
+def write_case(tmp_path, text, name="case.yaml"):
+    path = tmp_path / name
+    path.write_bytes(text if isinstance(text, bytes) else text.encode())
+    return path
+
+
+def test_numbers_follow_yaml_1_2(tmp_path):
+    """1e5 is a number (YAML 1.1 reads it as a string)."""
+    path = write_case(
+        tmp_path, "physics:\n  p_max: 1e5\n  mach_factor: 1.2E+1\nfluid:\n  - {box: [0, 0, 1, 1]}\n"
+    )
+    cfg = load_case(path)
+    assert cfg["physics"]["p_max"] == 1e5 and cfg["physics"]["mach_factor"] == 12.0
+    assert resolve(base(), ["physics.p_max=2e4"])["physics"]["p_max"] == 2e4
+
+
+def test_a_key_given_twice_is_an_error_with_its_lines(tmp_path):
+    path = write_case(tmp_path, "case:\n  end_time: 1.0\n  name: a\n  end_time: 2.0\n")
+    with pytest.raises(ConfigError) as err:
+        load_case(path)
+    assert "line 4" in str(err.value) and "'end_time' given twice" in str(err.value)
+    assert "first at line 2" in str(err.value)
+
+
+def test_a_file_that_is_not_utf8_is_named_with_its_line(tmp_path):
+    path = write_case(tmp_path, b"case:\n  name: caf\xe9\n")
+    with pytest.raises(ConfigError) as err:
+        load_case(path)
+    assert "line 2" in str(err.value) and "UTF-8" in str(err.value)
+    r = subprocess.run(
+        [sys.executable, "-m", "taichi_sph.simulate", str(path)],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
+    assert r.returncode == 2 and "Traceback" not in r.stderr and "UTF-8" in r.stderr

@@ -150,6 +150,9 @@ def write(tmp_path, text):
         ("t,x\n0,0\n0.1\n0.2,0\n0.3,0\n", "not two numbers"),
         ("t,x\n0,0\n0.1,nan\n0.2,0\n0.3,0\n", "line 3"),
         ("t,x\n0,0\n0.1,0\n", "at least 4 samples"),
+        # a first row with a number in it is data, not a header
+        ("nan,0\n0.1,0\n0.2,0\n0.3,0\n0.4,0\n", "line 1"),
+        ("time [s],x [m]\nt,x\n0,0\n0.1,0\n0.2,0\n0.3,0\n", "line 2"),
     ],
 )
 def test_csv_reader_names_the_bad_row(tmp_path, text, message):

@@ -336,16 +336,26 @@ class FocusedSignal(PaddleSignal):
 
 
 # ---------------------------------------------------------------------------- CSV
+def _is_float(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
 def read_paddle_csv(path: str | Path):
     """Read a (t, x) record: '#' comments, an optional header row, then two numeric columns."""
     path = Path(path)
     if not path.is_file():
         raise WaveMakerError(f"paddle record {str(path)!r}: no such file")
     ts, xs = [], []
+    rows = 0  # non-comment rows so far: only the first may be a header
     for lineno, line in enumerate(path.read_text().splitlines(), 1):
         line = line.strip()
         if not line or line.startswith("#"):
             continue
+        rows += 1
         cells = [c.strip() for c in line.split(",")]
         try:
             if len(cells) < 2:
@@ -354,10 +364,11 @@ def read_paddle_csv(path: str | Path):
             if not (math.isfinite(t) and math.isfinite(x)):
                 raise ValueError
         except ValueError:
-            if not ts and not any(ch.isdigit() for ch in cells[0]):
-                continue  # header row
+            if rows == 1 and not any(_is_float(c) for c in cells):
+                continue  # a header row holds no number (nan and inf count as numbers)
             raise WaveMakerError(
                 f"paddle record {str(path)!r} line {lineno}: {line!r} is not two numbers t, x"
+                " (both finite)"
             ) from None
         if ts and t <= ts[-1]:
             what = "duplicate" if t == ts[-1] else "unsorted"

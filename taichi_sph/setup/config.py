@@ -11,6 +11,7 @@ from __future__ import annotations
 import copy
 import math
 import os
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -22,7 +23,54 @@ class ConfigError(ValueError):
     """A user mistake in a case file or override (reported without traceback)."""
 
 
-_REQUIRED = object()
+class _Required:
+    """The default of a key that the case must give (one instance, kept by deepcopy)."""
+
+    def __deepcopy__(self, memo):
+        return self
+
+    def __repr__(self):
+        return "required"
+
+
+_REQUIRED = _Required()
+
+
+class CaseLoader(yaml.SafeLoader):
+    """YAML as a case file means it: YAML 1.2 numbers (1e5 is a float, not the string YAML 1.1
+    makes of it) and no key given twice in one mapping."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            line = key_node.start_mark.line + 1
+            if key in seen:
+                raise ConfigError(
+                    f"line {line}: key {key!r} given twice in one mapping (first at line"
+                    f" {seen[key]})"
+                )
+            seen[key] = line
+        return super().construct_mapping(node, deep)
+
+
+CaseLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(
+        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+        |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+        |[-+]?\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+        |[-+]?\.(?:inf|Inf|INF)
+        |\.(?:nan|NaN|NAN))$""",
+        re.X,
+    ),
+    list("-+0123456789."),
+)
+
+
+def yaml_load(text: str):
+    """Parse case YAML (CaseLoader); duplicate keys raise ConfigError with their line."""
+    return yaml.load(text, Loader=CaseLoader)  # noqa: S506 - a SafeLoader subclass
 
 
 @dataclass
@@ -382,7 +430,7 @@ _AS_TYPE = {
 def _check_leaf(path: str, key: Key, value: Any, dim: int) -> Any:
     """The checked (and converted) value of one key, or a ConfigError naming it."""
     if value is _REQUIRED:
-        _fail(path, None, "this key is required")
+        raise ConfigError(f"{path}: required ({key.doc})")
     if value is None:
         if key.nullable:
             return None
@@ -484,7 +532,7 @@ def parse_override(text: str) -> tuple[str, Any]:
         raise ConfigError(f"--set {text!r}: expected KEY=VALUE, e.g. scheme.tic=false")
     key, raw = text.split("=", 1)
     try:
-        return key.strip(), yaml.safe_load(raw)
+        return key.strip(), yaml_load(raw)
     except yaml.YAMLError as exc:
         raise ConfigError(f"--set {key}: value {raw!r} is not valid YAML ({exc})") from None
 
@@ -516,10 +564,23 @@ def read_raw(path: Path, _seen=()) -> dict:
     merged in: the case is the parent plus what this file changes."""
     if not path.is_file():
         raise ConfigError(f"case file {str(path)!r}: no such file")
+    data = path.read_bytes()
     try:
-        raw = yaml.safe_load(path.read_text()) or {}
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data[: exc.start].count(b"\n") + 1
+        raise ConfigError(
+            f"case file {str(path)!r}, line {line}: not UTF-8 text (byte {data[exc.start]:#x})"
+        ) from None
+    try:
+        raw = yaml_load(text) or {}
     except yaml.YAMLError as exc:
-        raise ConfigError(f"case file {str(path)!r}: not valid YAML ({exc})") from None
+        where = getattr(exc, "problem_mark", None)
+        line = f", line {where.line + 1}" if where is not None else ""
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise ConfigError(f"case file {str(path)!r}{line}: not valid YAML ({problem})") from None
+    except ConfigError as exc:
+        raise ConfigError(f"case file {str(path)!r}, {exc}") from None
     if not isinstance(raw, dict):
         raise ConfigError(f"case file {str(path)!r}: top level must be a mapping of sections")
     parent = raw.pop("extends", None)
