@@ -268,6 +268,7 @@ def main(argv=None) -> int:
             sys.executable,
             "-m",
             "taichi_sph.simulate",
+            "--overwrite",  # a study reruns into its own run directories
             str(ROOT / "configs" / f"{case}.yaml"),
             "--out",
             str(run_dir(name)),

@@ -77,6 +77,7 @@ def main(argv=None) -> int:
                 sys.executable,
                 "-m",
                 "taichi_sph.simulate",
+                "--overwrite",  # a study reruns into its own run directories
                 str(case),
                 "--out",
                 str(run),

@@ -153,6 +153,7 @@ def main(argv=None) -> int:
                 sys.executable,
                 "-m",
                 "taichi_sph.simulate",
+                "--overwrite",  # a study reruns into its own run directories
                 str(CASE),
                 "--out",
                 str(run),

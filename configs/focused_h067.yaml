@@ -64,3 +64,5 @@ output:
   probe_interval: 0.02
   diagnostics_interval: 0.1
   checkpoint_interval: 2.0
+runtime:
+  escaped: remove          # spray that leaves the domain is removed and counted (diagnostics.csv)

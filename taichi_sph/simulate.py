@@ -1,7 +1,9 @@
 """Command line: python -m taichi_sph.simulate CASE.yaml [options].
 
 Exit codes: 0 done, 2 a mistake in the case or the command (one line, no traceback),
-3 the simulation became unphysical (message says when, where, which quantity).
+3 the simulation became unphysical (message says when, where, which quantity), 4 the run
+directory could not be written (disk full, not writable), 130 / 143 stopped by SIGINT / SIGTERM
+at a step boundary with a checkpoint to --resume from.
 """
 
 from __future__ import annotations
@@ -10,11 +12,13 @@ import argparse
 import json
 import os
 import platform
+import signal
 import sys
 import time
 from pathlib import Path
 
 from taichi_sph._version import __version__
+from taichi_sph.output import run_lock
 from taichi_sph.runner.runtime import ARCHS
 from taichi_sph.setup.config import ConfigError, load_case, with_new_defaults
 
@@ -67,6 +71,11 @@ def parse_args(argv=None):
         metavar="T",
         help="time [s] of the precursor state for --start-from",
     )
+    ap.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="replace the run in --out (only the files a run writes are deleted)",
+    )
     ap.add_argument("--quiet", action="store_true", help="no progress line")
     ap.add_argument(
         "--live",
@@ -92,7 +101,7 @@ def resolved_config(args) -> dict:
     return load_case(args.case, overrides)
 
 
-RESUME_FREE_RUNTIME = ("arch", "threads")  # where it runs, not what it computes
+RESUME_FREE_RUNTIME = ("arch", "threads", "escaped")  # where it runs; what leaves the domain
 BRANCH_FREE = ("scheme", "output", "runtime")  # what a branch may change: not the particles
 
 
@@ -197,12 +206,41 @@ def _check_resume(args, run_json: Path, public_cfg: dict) -> None:
         return
     if not run_json.exists():
         raise ConfigError(f"--resume: {run_json} does not exist")
+    if not (run_json.parent / "checkpoints" / "latest.json").exists():
+        raise ConfigError(
+            f"--resume: {run_json.parent} has no checkpoint to continue from"
+            " (checkpoints/latest.json)"
+        )
     diff = _resume_differences(json.loads(run_json.read_text())["config"], public_cfg)
     if diff:
         raise ConfigError(
             f"--resume: the case differs from the run's run.json in: "
-            f"{', '.join(diff)} (only case.end_time, runtime.arch and "
-            f"runtime.threads may change)"
+            f"{', '.join(diff)} (only case.end_time, runtime.arch, runtime.threads and "
+            f"runtime.escaped may change)"
+        )
+
+
+def _check_run_dir(args, run_dir: Path) -> None:
+    """A run never writes into a directory that another run is using, and replaces an old
+    run only with --overwrite (--resume continues it)."""
+    if run_dir.exists() and not run_dir.is_dir():
+        raise ConfigError(f"--out {run_dir}: is a file, not a directory")
+    info_path = run_dir / "run.json"
+    try:
+        info = json.loads(info_path.read_text()) if info_path.is_file() else {}
+    except (OSError, ValueError):
+        info = {}
+    if run_lock.is_live(info):
+        raise ConfigError(
+            f"--out {run_dir}: another run is writing there ({run_lock.describe(run_dir, info)})"
+        )
+    if args.resume or not run_lock.holds_a_run(run_dir):
+        return
+    if not args.overwrite:
+        state = run_lock.describe(run_dir, info) if info else "files of a run"
+        raise ConfigError(
+            f"--out {run_dir}: holds a run ({state}); --resume continues it, --overwrite"
+            " replaces it, or give another --out"
         )
 
 
@@ -266,42 +304,48 @@ def _announce(cfg: dict, case, info: dict, started, branch, meta) -> None:
         )
 
 
-def _execute(args, case, run_dir: Path, info: dict, record: dict, started, resume: bool) -> int:
-    """Build the simulation, run it, keep run.json current; the exit code."""
-    from taichi_sph.output import writers as output
-    from taichi_sph.runner.simulation import Simulation, SimulationError
+class _StopRequest:
+    """SIGINT/SIGTERM ask the run to stop at the next step boundary (no KeyboardInterrupt from
+    inside a kernel)."""
 
-    run_json = run_dir / "run.json"
-    t0 = time.perf_counter()
-    try:
-        sim = Simulation(
-            case,
-            run_dir,
-            info,
-            resume=resume,
-            quiet=args.quiet,
-            live=args.live,
-            start_time=started["t"] if started else 0.0,
-        )
-        record.update(
-            dt=sim.solver.dt, resumed_from=sim.resumed_from, probe_units=sim.probe_units()
-        )
-        compile_and_setup = time.perf_counter() - t0
-        output.write_json(run_json, record)
-        summary = sim.run()
-    except SimulationError as exc:
-        record.update(status="failed", error=str(exc))
-        output.write_json(run_json, record)
-        print(
-            f"error: {exc}\n(the last good snapshot is in {run_dir / 'snapshots'})", file=sys.stderr
-        )
-        return 3
-    summary.update(setup_s=compile_and_setup, total_wall_s=time.perf_counter() - t0)
+    CODES = {signal.SIGINT: 130, signal.SIGTERM: 143}
+
+    def __init__(self):
+        self.signum = None
+        self._old = {}
+
+    def __call__(self, signum, frame):
+        self.signum = signum
+
+    def __bool__(self):
+        return self.signum is not None
+
+    def __enter__(self):
+        for sig in self.CODES:
+            try:
+                self._old[sig] = signal.signal(sig, self)
+            except ValueError:  # not the main thread: leave the signals alone
+                pass
+        return self
+
+    def __exit__(self, *exc):
+        for sig, old in self._old.items():
+            signal.signal(sig, old)
+
+
+def _write_record(run_json: Path, record: dict) -> None:
+    from taichi_sph.output import writers as output
+
+    output.write_json(run_json, record)
+
+
+def _finish(run_dir: Path, record: dict, summary: dict, setup_s: float, t0: float) -> int:
+    summary.update(setup_s=setup_s, total_wall_s=time.perf_counter() - t0)
     # the whole run over its --resume parts: checkpoints carry the stepping time before them,
     # so a part killed after its last checkpoint counts up to that checkpoint
-    summary["run_wall_s"] = summary.pop("run_stepping_wall_s") + compile_and_setup
+    summary["run_wall_s"] = summary.pop("run_stepping_wall_s") + setup_s
     record.update(status="complete", summary=summary)
-    output.write_json(run_json, record)
+    _write_record(run_dir / "run.json", record)
     print(
         f"done: t = {summary['t_end']:.4g} s in {summary['steps']} steps, "
         f"{summary['wall_s']:.1f} s wall ({summary['setup_s']:.1f} s set-up), "
@@ -309,6 +353,78 @@ def _execute(args, case, run_dir: Path, info: dict, record: dict, started, resum
         file=sys.stderr,
     )
     return 0
+
+
+def _stopped(run_dir: Path, record: dict, status: str, message: str, code: int) -> int:
+    """Record how the run ended (when run.json can still be written) and say it in one line."""
+    record.update(status=status, error=message)
+    try:
+        _write_record(run_dir / "run.json", record)
+    except OSError:
+        pass
+    for tmp in list(run_dir.rglob("*.tmp")) + list(run_dir.rglob("*.tmp.npz")):
+        tmp.unlink(missing_ok=True)
+    print(f"{'error: ' if code in (3, 4) else ''}{message}", file=sys.stderr)
+    return code
+
+
+def _execute(args, case, run_dir: Path, info: dict, record: dict, started, resume: bool) -> int:
+    """Build the simulation, run it, keep run.json current; the exit code."""
+    from taichi_sph.runner.simulation import Simulation, SimulationError
+
+    run_json = run_dir / "run.json"
+    record["lock"] = run_lock.new_lock()
+    t0 = time.perf_counter()
+
+    def heartbeat(t: float) -> None:
+        record["lock"].update(heartbeat=time.time(), t=t)
+        _write_record(run_json, record)
+
+    with _StopRequest() as stop:
+        try:
+            sim = Simulation(
+                case,
+                run_dir,
+                info,
+                resume=resume,
+                quiet=args.quiet,
+                live=args.live,
+                start_time=started["t"] if started else 0.0,
+            )
+            record.update(
+                dt=sim.solver.dt, resumed_from=sim.resumed_from, probe_units=sim.probe_units()
+            )
+            setup_s = time.perf_counter() - t0
+            _write_record(run_json, record)
+            if sim.resumed_from:
+                print(f"resumed from t = {sim.resumed_from['t']:.6g} s", file=sys.stderr)
+            print(f"set-up and compile {setup_s:.1f} s", file=sys.stderr)
+            summary = sim.run(stop=stop, heartbeat=heartbeat)
+        except SimulationError as exc:
+            snaps = run_dir / "snapshots"
+            return _stopped(
+                run_dir, record, "failed", f"{exc}\n(the last good snapshot is in {snaps})", 3
+            )
+        except OSError as exc:
+            return _stopped(
+                run_dir,
+                record,
+                "failed",
+                f"writing the run directory {run_dir} failed: {exc.strerror or exc}"
+                f" ({exc.filename or run_dir})",
+                4,
+            )
+    if stop:
+        name = signal.Signals(stop.signum).name
+        return _stopped(
+            run_dir,
+            record,
+            "interrupted",
+            f"{name}: stopped at t = {summary['t_end']:.6g} s with a checkpoint;"
+            f" --resume continues from there",
+            _StopRequest.CODES[stop.signum],
+        )
+    return _finish(run_dir, record, summary, setup_s, t0)
 
 
 def main(argv=None) -> int:
@@ -320,22 +436,34 @@ def main(argv=None) -> int:
         public_cfg = {k: v for k, v in cfg.items() if not k.startswith("_")}
         branch = _check_branch(args, run_dir, public_cfg)
         _check_resume(args, run_dir / "run.json", public_cfg)
+        _check_run_dir(args, run_dir)
         info = _start_backend(cfg)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     from taichi_sph.output import writers as output
 
-    run_dir.mkdir(parents=True, exist_ok=True)
-    record = _run_record(args, cfg, public_cfg, case, info, run_dir / "run.json")
-    if started is not None:
-        record["started_from"] = started
-    meta = None
-    if branch is not None:
-        meta = output.branch_run(Path(args.branch_from), run_dir)
-        branch.update(t=meta["t"], steps=meta["steps"])
-        record["started_from"] = branch.pop("started_from")
-        record["branched_from"] = branch
+    try:
+        run_dir.mkdir(parents=True, exist_ok=True)
+        if args.overwrite and not args.resume:
+            run_lock.clear(run_dir)
+        if args.resume:
+            old = json.loads((run_dir / "run.json").read_text())
+            print(f"{run_dir}: {run_lock.describe(run_dir, old)}", file=sys.stderr)
+        record = _run_record(args, cfg, public_cfg, case, info, run_dir / "run.json")
+        if started is not None:
+            record["started_from"] = started
+        meta = None
+        if branch is not None:
+            meta = output.branch_run(Path(args.branch_from), run_dir)
+            branch.update(t=meta["t"], steps=meta["steps"])
+            record["started_from"] = branch.pop("started_from")
+            record["branched_from"] = branch
+    except OSError as exc:
+        print(
+            f"error: --out {run_dir}: cannot write there ({exc.strerror or exc})", file=sys.stderr
+        )
+        return 4
     _announce(cfg, case, info, started, branch, meta)
     return _execute(
         args, case, run_dir, info, record, started, resume=args.resume or branch is not None

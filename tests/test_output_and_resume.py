@@ -118,9 +118,9 @@ def test_a_run_made_before_a_key_existed_resumes_when_the_key_keeps_its_default(
     run = tmp_path / "run"
     shutil.copytree(full_run, run)
     info = json.loads((run / "run.json").read_text())
-    del info["config"]["runtime"]["escaped"]  # as written before runtime.escaped existed
+    del info["config"]["runtime"]["reorder_every"]  # as written before the key existed
     (run / "run.json").write_text(json.dumps(info))
-    res = simulate(run, "--end-time", "0.9", "--resume", "--set", "runtime.escaped=remove")
+    res = simulate(run, "--end-time", "0.9", "--resume", "--set", "runtime.reorder_every=5")
     assert res.returncode == 2 and "runtime" in res.stderr  # a new value is a change
     res = simulate(run, "--end-time", "0.9", "--resume")
     assert res.returncode == 0, res.stderr
@@ -138,6 +138,7 @@ def test_particles_leaving_the_domain_stop_the_run_with_a_message(tmp_path):
     )
     assert res.returncode == 3
     assert "left the domain" in res.stderr and "t = " in res.stderr and "particle" in res.stderr
+    assert "runtime.escaped: remove" in res.stderr  # the message names the way out
     assert "Traceback" not in res.stderr
     info = json.loads((tmp_path / "run.json").read_text())
     assert info["status"] == "failed"
@@ -217,3 +218,117 @@ def test_a_finished_run_resumes_from_its_end_to_a_later_end_time(full_run, tmp_p
     assert (full_run / "probes/pressure.csv").read_text() == (
         tmp_path / "probes/pressure.csv"
     ).read_text()
+
+
+# ------------------------------------------------------------------ run-directory safety
+def wait_for(proc, done, what, timeout=240):
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        if done():
+            return
+        if proc.poll() is not None:
+            pytest.fail(f"run ended before {what}: {proc.stderr.read().decode()[-500:]}")
+        time.sleep(0.05)
+    pytest.fail(f"timed out waiting for {what}")
+
+
+def status(run):
+    try:
+        return json.loads((run / "run.json").read_text()).get("status")
+    except (OSError, ValueError):
+        return None
+
+
+def test_sigterm_stops_at_a_step_with_a_checkpoint_and_resume_is_bit_identical(full_run, tmp_path):
+    proc = simulate(tmp_path, "--end-time", "0.8", wait=False)
+    latest = tmp_path / "checkpoints/latest.json"
+    wait_for(
+        proc,
+        lambda: latest.exists() and json.loads(latest.read_text())["t"] >= 0.2,
+        "its first checkpoints",
+    )
+    os.kill(proc.pid, signal.SIGTERM)
+    err = proc.communicate(timeout=120)[1].decode()
+    assert proc.returncode == 143, err
+    assert "SIGTERM: stopped at t = " in err and "Traceback" not in err
+    info = json.loads((tmp_path / "run.json").read_text())
+    assert info["status"] == "interrupted"
+    assert not list(tmp_path.rglob("*.tmp")) and not list(tmp_path.rglob("*.tmp.npz"))
+    # the checkpoint is the interrupt's own step: nothing simulated is lost
+    t_stop = json.loads(latest.read_text())["t"]
+    assert f"t = {t_stop:.6g} s" in err
+    res = simulate(tmp_path, "--end-time", "0.8", "--resume")
+    assert res.returncode == 0, res.stderr
+    assert f"resumed from t = {t_stop:.6g} s" in res.stderr
+    a = (full_run / "probes/pressure.csv").read_text()
+    assert (tmp_path / "probes/pressure.csv").read_text() == a
+
+
+def test_a_live_run_keeps_its_directory_and_sigint_ends_it_with_130(tmp_path):
+    proc = simulate(tmp_path, "--end-time", "20", wait=False)
+    wait_for(proc, lambda: status(tmp_path) == "running", "it started")
+    # a second run may not write into the live run's directory, not even with --overwrite
+    second = simulate(tmp_path, "--end-time", "0.1", "--overwrite")
+    assert second.returncode == 2 and "another run is writing there" in second.stderr
+    assert "Traceback" not in second.stderr
+    os.kill(proc.pid, signal.SIGINT)
+    err = proc.communicate(timeout=120)[1].decode()
+    assert proc.returncode == 130, err
+    assert "SIGINT: stopped at t = " in err and "Traceback" not in err
+    assert status(tmp_path) == "interrupted"
+    assert (tmp_path / "checkpoints/latest.json").exists()
+
+
+def test_a_new_run_never_replaces_an_old_one_unless_asked(tmp_path):
+    assert simulate(tmp_path, "--end-time", "0.05").returncode == 0
+    (tmp_path / "probes" / "notes.txt").write_text("mine")
+    (tmp_path / "mine.dat").write_text("mine too")
+    before = (tmp_path / "run.json").read_bytes()
+    res = simulate(tmp_path, "--end-time", "0.1")
+    assert res.returncode == 2 and "holds a run (complete)" in res.stderr
+    assert "--overwrite" in res.stderr and "Traceback" not in res.stderr
+    assert (tmp_path / "run.json").read_bytes() == before
+    res = simulate(tmp_path, "--end-time", "0.1", "--overwrite")
+    assert res.returncode == 0, res.stderr
+    assert (tmp_path / "probes" / "notes.txt").read_text() == "mine"
+    assert (tmp_path / "mine.dat").read_text() == "mine too"
+    assert json.loads((tmp_path / "run.json").read_text())["summary"]["t_end"] >= 0.1 - 1e-9
+
+
+def test_resume_without_a_checkpoint_stops_before_compiling(tmp_path):
+    res = simulate(tmp_path, "--end-time", "0.05", "--set", "output.checkpoint_interval=0")
+    assert res.returncode == 0, res.stderr
+    assert not (tmp_path / "checkpoints/latest.json").exists()
+    before = (tmp_path / "run.json").read_bytes()
+    res = simulate(
+        tmp_path, "--end-time", "0.1", "--set", "output.checkpoint_interval=0", "--resume"
+    )
+    assert res.returncode == 2 and "no checkpoint" in res.stderr
+    assert "Traceback" not in res.stderr and "compile" not in res.stderr
+    assert (tmp_path / "run.json").read_bytes() == before
+
+
+def test_a_stale_running_status_is_told_from_a_live_one(tmp_path):
+    from taichi_sph.output import run_lock
+
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    (tmp_path / "checkpoints").mkdir()
+    (tmp_path / "checkpoints/latest.json").write_text(json.dumps({"t": 0.3}))
+    info = {
+        "status": "running",
+        "lock": {"pid": dead.pid, "host": run_lock.new_lock()["host"], "heartbeat": time.time()},
+    }
+    assert not run_lock.is_live(info)
+    assert run_lock.describe(tmp_path, info).startswith("stopped at t = 0.3 s")
+    live = dict(info, lock=dict(info["lock"], pid=os.getppid()))
+    assert run_lock.is_live(live)
+    old = dict(live, lock=dict(live["lock"], heartbeat=time.time() - 2 * run_lock.STALE_S))
+    assert not run_lock.is_live(old)  # no heartbeat for too long: it stopped
+
+
+def test_out_that_is_a_file_is_one_line(tmp_path):
+    target = tmp_path / "a_file"
+    target.write_text("")
+    res = simulate(target, "--end-time", "0.05")
+    assert res.returncode == 2 and "is a file" in res.stderr and "Traceback" not in res.stderr

@@ -48,6 +48,7 @@ def main(argv=None):
                     "--arch",
                     a.arch,
                     "--quiet",
+                    "--overwrite",  # the report reruns into its own run directories
                 ]
             )
             if rc != 0:

@@ -66,6 +66,7 @@ def run_variant(
         sys.executable,
         "-m",
         "taichi_sph.simulate",
+        "--overwrite",  # a study reruns into its own run directories
         str(case),
         "--out",
         str(out / name),

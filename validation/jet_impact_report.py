@@ -37,6 +37,7 @@ def main(argv=None) -> int:
                     sys.executable,
                     "-m",
                     "taichi_sph.simulate",
+                    "--overwrite",  # a study reruns into its own run directories
                     str(ROOT / "configs/jet_impact.yaml"),
                     "--out",
                     str(run),

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from taichi_sph.output import run_lock
 from taichi_sph.output.rundir import UNITS_PREFIX
 
 SNAPSHOT_FIELDS = ("pressure", "velocity", "density", "phase", "kind", "free_surface")
@@ -143,18 +144,15 @@ def load_checkpoint(directory: Path) -> tuple[dict, dict] | None:
 def branch_run(parent: Path, run_dir: Path) -> dict:
     """Start run_dir from the latest checkpoint of the run in `parent`: copy that checkpoint,
     the probe CSVs and the snapshots it lists, so the new run resumes from there and its
-    records start at t = 0. Anything already in run_dir's probes, snapshots and checkpoints is
-    removed. Returns the checkpoint's meta (t, steps, ...)."""
+    records start at t = 0. The files an earlier run wrote in run_dir are
+    removed (the user's own files stay). Returns the checkpoint's meta (t, steps, ...)."""
     src = parent / "checkpoints" / "latest.json"
     if not src.exists():
         raise FileNotFoundError(f"{src} does not exist")
     meta = json.loads(src.read_text())
+    run_lock.clear(run_dir)  # an --overwrite's old records; the user's own files stay
     for sub in ("probes", "snapshots", "checkpoints"):
-        d = run_dir / sub
-        d.mkdir(parents=True, exist_ok=True)
-        for old in d.iterdir():
-            if old.is_file():
-                old.unlink()
+        (run_dir / sub).mkdir(parents=True, exist_ok=True)
     shutil.copy2(parent / "checkpoints" / meta["file"], run_dir / "checkpoints" / meta["file"])
     shutil.copy2(src, run_dir / "checkpoints" / "latest.json")
     for csv in (parent / "probes").glob("*.csv"):

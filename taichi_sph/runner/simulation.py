@@ -12,8 +12,10 @@ from pathlib import Path
 
 import numpy as np
 
+from taichi_sph.output import run_lock
 from taichi_sph.output import writers as output
 from taichi_sph.output.probes import probe_families
+from taichi_sph.output.run_lock import HEARTBEAT_S
 from taichi_sph.runner.progress import Progress
 from taichi_sph.runner.solver import SimulationError, Solver
 from taichi_sph.scheme.particles import ESCAPED, PERSISTENT
@@ -67,10 +69,8 @@ class Simulation:
     def _prepare_directory(self, resume: bool) -> None:
         for sub in ("probes", "snapshots", "checkpoints"):
             (self.run_dir / sub).mkdir(parents=True, exist_ok=True)
-            if not resume:  # a new run into an old directory starts clean
-                for old in (self.run_dir / sub).iterdir():
-                    if old.is_file():
-                        old.unlink()
+        if not resume:  # a new run starts from no records of its own (the user's files stay)
+            run_lock.clear(self.run_dir)
 
     def _live_view(self):
         from taichi_sph.runner.live import LiveView
@@ -150,13 +150,33 @@ class Simulation:
         self.wall_before = meta.get("wall_s", 0.0)
 
     # ------------------------------------------------------------------ run
-    def run(self, end_time: float | None = None) -> dict:
+    def _final_record(self) -> None:
+        """The end state's derived fields, checkpoint, probes and snapshot."""
+        s = self.solver
+        s.begin_step()
+        if self.out_cfg["checkpoint_interval"] > 0 and s.steps > 0:
+            # a checkpoint at the end: --resume to a later end time and --branch-from go
+            # on from here (taken before this state's probes, like the periodic ones)
+            self.checkpoint()
+            self.next["ckpt"] = max(self.next["ckpt"], s.t + 1e-9)
+        self._record()
+        if not self.snapshots or self.snapshots[-1][0] < s.t:
+            self.snapshot()
+
+    def run(self, end_time: float | None = None, stop=None, heartbeat=None) -> dict:
+        """Step to end_time (default case.end_time). `stop` (truthy when a stop is asked for)
+        is looked at every step: the run then checkpoints and returns at that step boundary.
+        `heartbeat(t)` is called every run_lock.HEARTBEAT_S of wall time."""
         end = self.end_time if end_time is None else end_time
         s = self.solver
         wall0 = self._wall0 = time.perf_counter()
+        beat = wall0
         steps0 = s.steps
         try:
             while s.t < end - 1e-12:
+                if stop:
+                    self.checkpoint()  # at the step boundary: --resume goes on bit-identically
+                    break
                 s.begin_step()
                 self._record()
                 s.finish_step()
@@ -166,15 +186,11 @@ class Simulation:
                 self.progress.update(s.t, s.steps, s.dt)
                 if self.live is not None and s.steps % 10 == 0:
                     self.live.update()
-            s.begin_step()  # final state: derived fields for the last probes and snapshot
-            if self.out_cfg["checkpoint_interval"] > 0 and s.steps > 0:
-                # a checkpoint at the end: --resume to a later end time and --branch-from go
-                # on from here (taken before this state's probes, like the periodic ones)
-                self.checkpoint()
-                self.next["ckpt"] = max(self.next["ckpt"], s.t + 1e-9)
-            self._record()
-            if not self.snapshots or self.snapshots[-1][0] < s.t:
-                self.snapshot()
+                if heartbeat is not None and time.perf_counter() - beat > HEARTBEAT_S:
+                    heartbeat(s.t)
+                    beat = time.perf_counter()
+            else:
+                self._final_record()
         finally:
             for f in self.csv.values():
                 f.close()

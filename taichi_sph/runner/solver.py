@@ -147,6 +147,7 @@ class Solver:
             lo, hi = self.case.domain_lo, self.case.domain_hi
             what = (
                 f"it left the domain {np.round(lo, 4).tolist()} - {np.round(hi, 4).tolist()}"
-                " (runtime.domain)"
+                " (runtime.domain); runtime.escaped: remove drops such particles, counts them and"
+                " goes on (--resume --set runtime.escaped=remove continues this run)"
             )
         return f"step {self.steps}, t = {t:.6g} s: {where}: {what}"
