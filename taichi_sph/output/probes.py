@@ -25,6 +25,7 @@ import taichi as ti
 from taichi_sph.scheme import kernel as K
 from taichi_sph.scheme.neighbours import CellGrid
 from taichi_sph.scheme.particles import ESCAPED, FLUID, MAX_BODIES, WATER, Particles
+from taichi_sph.setup.case import sample_points
 
 DRY_LIMIT = 0.1
 
@@ -52,14 +53,6 @@ class _Cached:
         if self._t is None or t != self._t:
             self._t, self._value = t, self._compute()
         return self._value
-
-
-def sample_points(probe: dict) -> np.ndarray:
-    if probe["position"] is not None:
-        return np.asarray([probe["position"]], float)
-    a, b = (np.asarray(p, float) for p in probe["segment"])
-    s = (np.arange(probe["samples"]) + 0.5) / probe["samples"]
-    return a + np.outer(s, b - a)
 
 
 @ti.data_oriented
@@ -384,6 +377,7 @@ def diagnostic_columns(dim: int) -> list[str]:
             "free_surface",
             "interior_voids",
             "escaped",
+            "in_walls",
         ]
     )
 
@@ -392,7 +386,9 @@ def diagnostic_units(dim: int) -> list[str]:
     """Units of diagnostic_columns (per unit width in 2D)."""
     w = "/m" if dim == 2 else ""
     return (
-        [f"m^3{w}", f"J{w}"] + [f"kg m/s{w}"] * dim + ["1/s", "1/s", "kg/m^3", "m/s", "-", "-", "-"]
+        [f"m^3{w}", f"J{w}"]
+        + [f"kg m/s{w}"] * dim
+        + ["1/s", "1/s", "kg/m^3", "m/s", "-", "-", "-", "-"]
     )
 
 
@@ -470,18 +466,47 @@ class PaddleMotion(ProbeFamily):
 
 
 class Diagnostics(ProbeFamily):
-    """Global measures of the fluid (`diagnostics`), at output.diagnostics_interval."""
+    """Global measures of the fluid (`diagnostics`), at output.diagnostics_interval, and the
+    fluid particles that got through a wall (`in_walls`: inside a solid body by more than dx/2,
+    or outside every tank), reported in the log when their number grows."""
 
     name = "diagnostics"
     schedule = "diagnostics"
 
-    def __init__(self, solver, dim: int, void_radius: float):
-        self.solver, self.void_radius = solver, void_radius
-        self.columns, self.units = diagnostic_columns(dim), diagnostic_units(dim)
+    def __init__(self, solver, case, void_radius: float):
+        self.solver, self.case, self.void_radius = solver, case, void_radius
+        self.columns, self.units = diagnostic_columns(case.dim), diagnostic_units(case.dim)
+        self.in_walls = 0
+
+    def _through_walls(self, x: np.ndarray, t: float) -> np.ndarray:
+        """Mask of the fluid positions x that lie inside a body or outside every tank."""
+        bad = np.zeros(len(x), bool)
+        tanks = [w for w in self.case.walls if w.kind == "tank"]
+        if tanks:
+            inside = np.zeros(len(x), bool)
+            for w in tanks:
+                inside |= np.all((x > w.lo) & (x < w.hi), axis=1)
+            bad |= ~inside
+        margin = 0.5 * self.case.dx
+        for w in self.case.walls:
+            if w.kind == "rectangle":
+                d = np.asarray(w.motion.state(t)[0])[: self.case.dim]
+                bad |= np.all((x > w.lo + d + margin) & (x < w.hi + d - margin), axis=1)
+        return bad
 
     def sample(self, t: float) -> list:
         state = self.solver.state(("pos", "vel", "rho", "mass", "kind", "fs"))
-        return diagnostics(state, self.void_radius)
+        fluid = state["pos"][state["kind"] == FLUID]
+        bad = self._through_walls(fluid, t)
+        n_bad = int(bad.sum())
+        if n_bad > self.in_walls:
+            at = np.array2string(fluid[bad][0], precision=4)
+            self.solver.events.append(
+                f"t = {t:.6g} s: {n_bad} fluid particle(s) got through a wall, e.g. at {at}"
+                " (diagnostics.csv: in_walls)"
+            )
+        self.in_walls = n_bad
+        return diagnostics(state, self.void_radius) + [n_bad]
 
 
 def probe_families(solver, case) -> list:
@@ -502,5 +527,5 @@ def probe_families(solver, case) -> list:
             fams.append(_RegionFamily("green_water", green, sums, slice(0, len(green)), case.dim))
         if regions:
             fams.append(_RegionFamily("regions", regions, sums, slice(len(green), None), case.dim))
-    fams.append(Diagnostics(solver, case.dim, pr["void_radius"]))
+    fams.append(Diagnostics(solver, case, pr["void_radius"]))
     return fams

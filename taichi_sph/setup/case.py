@@ -57,12 +57,15 @@ class Scheme:
 
 @dataclass
 class Wall:
-    """One wall body: its name, prescribed motion, whether its force is logged."""
+    """One wall body: its name, prescribed motion, whether its force is logged, and its box."""
 
     name: str
     motion: object
     force: bool
     paddle: bool  # driven by the wave maker
+    kind: str = "tank"  # tank | rectangle | polyline
+    lo: np.ndarray | None = None  # the box at rest (tank: its inner box; polyline: None)
+    hi: np.ndarray | None = None
 
 
 @dataclass
@@ -276,12 +279,15 @@ def _walls(cfg: dict, dx: float, dim: int, signal):
             pts = polyline_ghosts(w["points"], w["side"], w["layers"], dx)
         ghost_pts.append(pts)
         ghost_body.append(np.full(len(pts), b))
+        box = _wall_box(w, dim)
         walls.append(
             Wall(
                 w["name"],
                 motion.from_config(w["motion"], dim, signal, cfg["case"]["end_time"]),
                 w["force"],
                 w["motion"]["type"] == "wavemaker",
+                w["type"],
+                *box,
             )
         )
     ghosts = np.concatenate(ghost_pts) if ghost_pts else np.zeros((0, dim))
@@ -403,6 +409,121 @@ def fluid_mid_span(cfg: dict) -> float:
     return 0.5 * (lo + hi)
 
 
+def _inside(points, lo, hi, margin: float = 0.0):
+    """Mask of points inside the box [lo, hi] shrunk by margin on every side."""
+    return np.all((points > lo + margin) & (points < hi - margin), axis=1)
+
+
+def check_resolution(cfg: dict, dx: float, h: float) -> None:
+    """Walls and bodies must be at least the kernel support 2h thick, or water sees (and is
+    pushed) through them: the message gives the smallest H/dx that resolves them."""
+    dim, depth = cfg["case"]["dim"], cfg["case"]["reference_depth"]
+    support = 2.0 * h
+    for b, w in enumerate(cfg["walls"]):
+        if w["layers"] * dx < support - 1e-12:
+            _need = math.ceil(support / dx)
+            raise ConfigError(
+                f"walls[{b}].layers = {w['layers']}: ghost layers must span the "
+                f"kernel support 2h = {_need} dx"
+            )
+        if w["type"] != "rectangle":
+            continue
+        lo, hi = _split(w["box"], dim)
+        thin = float(np.min(hi - lo))
+        if thin < support - 1e-9:
+            need = cfg["resolution"]["smoothing_ratio"] * 2.0 * depth / thin
+            raise ConfigError(
+                f"walls[{b}] ({w['name']}): {thin:.4g} m thick, less than the kernel support "
+                f"2h = {support:.4g} m at H/dx = {cfg['resolution']['h_over_dx']:g}: water would "
+                f"see through it; this case needs H/dx >= {math.ceil(need * 100) / 100:g}"
+            )
+
+
+def sample_points(probe: dict) -> np.ndarray:
+    """A pressure probe's points: its position, or `samples` points along its segment."""
+    if probe["position"] is not None:
+        return np.asarray([probe["position"]], float)
+    a, b = (np.asarray(p, float) for p in probe["segment"])
+    s = (np.arange(probe["samples"]) + 0.5) / probe["samples"]
+    return a + np.outer(s, b - a)
+
+
+def _wall_box(w: dict, dim: int):
+    """A wall's box (lo, hi); an open tank's box has no top (spray above it is no leak)."""
+    if w["type"] == "polyline":
+        return None, None
+    lo, hi = _split(w["box"], dim)
+    if w["type"] == "tank" and not w["lid"]:
+        hi = hi.copy()
+        hi[dim - 1] = np.inf
+    return lo, hi
+
+
+def _tank_boxes(cfg: dict, dim: int) -> list:
+    return [(b, *_wall_box(w, dim)) for b, w in enumerate(cfg["walls"]) if w["type"] == "tank"]
+
+
+def _probe_points(cfg: dict, dim: int, depth: float) -> list:
+    """(name in the config, points) of every point probe and gauge."""
+    pr, out = cfg["probes"], []
+    for i, p in enumerate(pr["pressure"]):
+        out.append((f"probes.pressure[{i}] ({p['name']})", sample_points(p)))
+    for i, p in enumerate(pr["velocity"]):
+        out.append((f"probes.velocity[{i}] ({p['name']})", np.asarray([p["position"]], float)))
+    for i, g in enumerate(pr["gauges"]):
+        pt = np.zeros((1, dim))
+        pt[0, 0], pt[0, dim - 1] = g["x"], g["bottom"]
+        if dim == 3:
+            pt[0, 1] = fluid_mid_span(cfg) if g["y"] is None else g["y"]
+        out.append((f"probes.gauges[{i}] ({g['name']})", pt))
+    return out
+
+
+def check_placement(cfg: dict, arrays: dict, lo, hi, dx: float) -> None:
+    """Every probe inside the domain, the tank and no solid body; every region box and absorber
+    overlapping the domain; every fluid particle inside a tank, when the case has one."""
+    dim, depth = cfg["case"]["dim"], cfg["case"]["reference_depth"]
+    tanks = _tank_boxes(cfg, dim)
+    solids = [
+        (b, *_split(w["box"], dim)) for b, w in enumerate(cfg["walls"]) if w["type"] == "rectangle"
+    ]
+    for name, pts in _probe_points(cfg, dim, depth):
+        if not np.all(_inside(pts, lo, hi)):
+            raise ConfigError(
+                f"{name}: at {pts[0].tolist()}, outside the domain "
+                f"{np.round(lo, 4).tolist()} - {np.round(hi, 4).tolist()}"
+            )
+        for b, tlo, thi in tanks:
+            if not np.all(np.all((pts >= tlo) & (pts <= thi), axis=1)):
+                raise ConfigError(f"{name}: at {pts[0].tolist()}, outside the tank walls[{b}]")
+        for b, slo, shi in solids:
+            if np.any(_inside(pts, slo, shi, 0.5 * dx)):
+                raise ConfigError(f"{name}: at {pts[0].tolist()}, inside the solid walls[{b}]")
+    boxes = [
+        (f"probes.{fam}[{i}] ({r['name']})", r["box"])
+        for fam in ("green_water", "regions")
+        for i, r in enumerate(cfg["probes"][fam])
+    ]
+    boxes += [(f"absorbers[{i}]", r["box"]) for i, r in enumerate(cfg["absorbers"])]
+    for name, box in boxes:
+        blo, bhi = _split(box, dim)
+        if np.any(bhi <= lo) or np.any(blo >= hi):
+            raise ConfigError(
+                f"{name}: box {box} lies outside the domain "
+                f"{np.round(lo, 4).tolist()} - {np.round(hi, 4).tolist()}"
+            )
+    fluid = arrays["pos"][arrays["kind"] == FLUID]
+    if tanks:
+        inside = np.zeros(len(fluid), bool)
+        for _, tlo, thi in tanks:
+            inside |= _inside(fluid, tlo, thi)
+        if not inside.all():
+            raise ConfigError(
+                f"fluid: {int((~inside).sum())} particles, e.g. at "
+                f"{np.round(fluid[~inside][0], 4).tolist()}, lie outside every tank"
+            )
+
+
 def build(cfg: dict) -> Case:
     """The case of a validated config (config.load_case)."""
     dim, depth = cfg["case"]["dim"], cfg["case"]["reference_depth"]
@@ -415,9 +536,11 @@ def build(cfg: dict) -> Case:
     ]
     g = np.asarray(phys["gravity"], float)
     g_abs = float(np.linalg.norm(g))
+    check_resolution(cfg, dx, h)
     ghosts, bodies, walls, solids = _walls(cfg, dx, dim, paddle_signal(cfg, g_abs))
     arrays = _particle_arrays(cfg, dx, dim, phases, g_abs, ghosts, bodies, solids)
     lo, hi = _domain(cfg, arrays, h, walls, dim)
+    check_placement(cfg, arrays, lo, hi, dx)
     nf = int(np.count_nonzero(arrays["kind"] == FLUID))
     c_max = max(phases[k].c0 for k in np.unique(arrays["phase"][:nf]))
     absorbers = [dict(r, alpha=region_alpha(r, dim, h, c_w)) for r in cfg["absorbers"]]
