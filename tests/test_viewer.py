@@ -223,3 +223,156 @@ def test_live_view_without_a_display_says_so_once_and_the_run_completes(tmp_path
     )
     assert r.returncode == 0, r.stderr
     assert (r.stdout + r.stderr).count("live view unavailable") <= 1
+
+
+def test_frames_are_keyed_to_their_snapshots_and_a_rerun_is_drawn_again(tmp_path):
+    import os
+
+    from viewer.animate import main
+
+    run = hydrostatic_run(tmp_path, frames=3)
+    argv = [str(run), "--size", "320x240", "--format", "gif", "--fps", "5"]
+    assert main(argv) == 0
+    frames = sorted((run / "frames").glob("*.png"))
+    assert [f.name for f in frames] == [
+        f"pressure_contour_{k:05d}_t{0.1 * k:010.4f}.png" for k in range(3)
+    ]
+    # a new run into the same directory: its snapshots are newer than the old frames
+    old = {f: f.stat().st_mtime for f in frames}
+    for f in frames:
+        os.utime(f, (old[f] - 100, old[f] - 100))
+    assert main(argv) == 0
+    assert all(f.stat().st_mtime > old[f] - 50 for f in frames), "stale frames were reused"
+
+
+def test_times_and_at_pick_the_snapshots(tmp_path):
+    from viewer.render import main
+
+    run = hydrostatic_run(tmp_path, frames=4)
+    base = [str(run), "--size", "320x240", "--out", str(tmp_path / "f")]
+    assert main(base + ["--times", "0.05:0.25"]) == 0
+    names = sorted(p.name for p in (tmp_path / "f").glob("*.png"))
+    assert [n.split("_")[2] for n in names] == ["00001", "00002"]
+    assert main(base + ["--at", "0.29", "--out", str(tmp_path / "g")]) == 0
+    assert [p.name.split("_")[2] for p in (tmp_path / "g").glob("*.png")] == ["00003"]
+
+
+def test_the_colour_range_covers_every_frame_drawn(tmp_path):
+    """The slam may sit in any snapshot, not only the first, middle or last."""
+    import argparse
+
+    from viewer import render
+
+    run = render.RunDir(hydrostatic_run(tmp_path, frames=5))
+    rows = render.select(run.snapshots())
+    peak = {1: 9.0}  # snapshot 1 holds nine times the pressure of the others
+
+    class F:
+        view = "particles"
+
+        def __init__(self, t, f):
+            k = int(round(t / 0.1))
+            self.values = run.read(f)["pressure"] * peak.get(k, 1.0)
+
+    args = argparse.Namespace(vrange=None)
+    lo, hi = render._colour_range(args, run, rows, F)
+    assert hi > 5 * 1000 * 9.81 * H
+
+
+def test_contours_reach_the_wall_and_dynamic_pressure_removes_the_still_water(tmp_path):
+    from viewer.fields import hydrostatic
+    from viewer.render import Frame
+
+    run = hydrostatic_run(tmp_path, frames=1)
+    snap = read_first(run)
+    frame = Frame(snap, 0.0, "pressure", "contour", DX, [0, 1, -0.1, 0.6], False, 0.25 * DX)
+    X, Y, F = frame.grid
+    face = (Y > -0.3 * DX) & (Y <= 0.0) & (X > 0.2) & (X < 0.8)
+    assert np.isfinite(F[face]).all(), "the contours stop short of the wall face"
+    info = {"config": {"case": {"reference_depth": H}}}
+    dyn = Frame(
+        snap,
+        0.0,
+        "dynamic_pressure",
+        "particles",
+        DX,
+        [0, 1, -0.1, 0.6],
+        False,
+        None,
+        p_hydrostatic=hydrostatic(info),
+    )
+    assert np.abs(dyn.values).max() < 1e-6 * 1000 * 9.81 * H
+
+
+def read_first(run):
+    from viewer.render import RunDir
+
+    r = RunDir(run)
+    return r.read(r.snapshots()[0][1])
+
+
+def test_every_option_of_render_and_animate_has_help():
+    from viewer import animate, render
+
+    for mod in (render, animate):
+        missing = [a.dest for a in mod.parser()._actions if a.dest != "help" and not a.help]
+        assert not missing, (mod.__name__, missing)
+
+
+def test_live_view_under_xvfb_shows_the_water_in_colour(tmp_path):
+    """simulate --live under a virtual display with Mesa's software Vulkan (lavapipe): the
+    window fits the --live-window, particles are drawn dx wide, so the saved frame is coloured
+    over most of the water's area."""
+    import os
+    import shutil
+    import time
+    from pathlib import Path
+
+    import imageio.v2 as imageio
+
+    icd = Path("/usr/share/vulkan/icd.d")
+    if not shutil.which("Xvfb") or not list(icd.glob("lvp_icd*.json")):
+        pytest.skip("needs Xvfb and Mesa's software Vulkan (xvfb, mesa-vulkan-drivers)")
+    display = f":{90 + os.getpid() % 9}"
+    xvfb = subprocess.Popen(
+        ["Xvfb", display, "-screen", "0", "1600x900x24"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        time.sleep(1.0)
+        shot = tmp_path / "live.png"
+        env = dict(os.environ, DISPLAY=display, TAICHI_SPH_LIVE_SAVE=str(shot))
+        r = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "taichi_sph.simulate",
+                "configs/dambreak_buchner.yaml",
+                "--out",
+                str(tmp_path / "run"),
+                "--end-time",
+                "0.1",
+                "--live",
+                "--live-window",
+                "0,3.22,0,0.8",
+                "--quiet",
+            ],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            env=env,
+            timeout=300,
+        )
+    finally:
+        xvfb.terminate()
+        xvfb.wait()
+    assert r.returncode == 0, r.stderr
+    if "live view unavailable" in r.stdout + r.stderr:
+        pytest.skip("the virtual display gave no Vulkan window")
+    img = imageio.imread(shot)[:, :, :3].astype(float)
+    h, w = img.shape[:2]
+    coloured = ((img.max(axis=2) - img.min(axis=2)) > 60).sum()
+    px_per_m = 0.9 * w / 3.22  # the window is width-limited: 3.22 m over 90 % of the width
+    water = 1.2 * 0.6 * px_per_m**2  # the column's area (conserved) in pixels
+    assert coloured > 0.6 * water, (coloured, water)

@@ -1,6 +1,6 @@
 """Animations from rendered frames: `python -m viewer.animate RUN_DIR [options]`.
 
-Renders the frames first when the frame folder has none for the requested field/view (same
+Renders the frames first unless a fresh frame of every selected snapshot is there (same
 options as viewer.render), then writes MP4 (H.264 through imageio-ffmpeg's bundled ffmpeg binary:
 no system ffmpeg needed) and/or GIF.
 """
@@ -44,34 +44,31 @@ def write_movie(frames: list[Path], path: Path, fps: float) -> None:
             out.append_data(np.ascontiguousarray(img))
 
 
-def main(argv=None) -> int:
+def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(
         prog="python -m viewer.animate", description=__doc__.splitlines()[0]
     )
-    ap.add_argument("run_dir")
-    ap.add_argument("--fps", type=float, default=10.0)
-    ap.add_argument("--format", default="mp4", choices=("mp4", "gif", "both"))
+    render.add_render_options(ap)
+    ap.add_argument("--fps", type=float, default=10.0, help="frames per second (default 10)")
+    ap.add_argument(
+        "--format", default="mp4", choices=("mp4", "gif", "both"), help="movie format (default mp4)"
+    )
     ap.add_argument("--movie", help="output file stem (default RUN_DIR/<field>_<view>)")
-    ap.add_argument("--rerender", action="store_true", help="render the frames even if present")
-    for a in ("--field", "--view", "--window", "--range", "--size", "--backend", "--out"):
-        ap.add_argument(a)
-    ap.add_argument("--every", type=int, default=1)
-    ap.add_argument("--hide-air", action="store_true")
-    ap.add_argument("--spacing", type=float)
-    args = ap.parse_args(argv)
-    args.field = args.field or "pressure"
-    args.view = args.view or "contour"
-    args.backend = args.backend or "auto"
-    args.vrange = args.range
+    ap.add_argument(
+        "--rerender",
+        action="store_true",
+        help="render every frame again, even where a fresh one exists",
+    )
+    return ap
+
+
+def main(argv=None) -> int:
+    args = parser().parse_args(argv)
 
     def body():
         run = RunDir(args.run_dir)
-        folder = Path(args.out) if args.out else run.path / "frames"
-        pattern = f"{args.field}_{args.view}_*.png"
-        frames = sorted(folder.glob(pattern))
-        if args.rerender or not frames:
-            for old in frames:
-                old.unlink()
+        frames = current_frames(args, run)
+        if frames is None:
             frames = render.render(args)
         stem = Path(args.movie) if args.movie else run.path / f"{args.field}_{args.view}"
         formats = ("mp4", "gif") if args.format == "both" else (args.format,)
@@ -81,6 +78,22 @@ def main(argv=None) -> int:
             print(f"wrote {path} ({len(frames)} frames at {args.fps:g} fps)")
 
     return run_cli(body)
+
+
+def current_frames(args, run) -> list[Path] | None:
+    """The frames of exactly the selected snapshots when every one exists and is newer than its
+    snapshot; None when any must be rendered (missing, stale from an earlier run, --rerender).
+    A frame drawn with other options (range, window) is only replaced with --rerender."""
+    if args.rerender:
+        return None
+    folder = Path(args.out) if args.out else run.path / "frames"
+    rows = render.select(run.snapshots(), args.every, args.times, args.at)
+    frames = [render.frame_path(folder, args, k, t) for k, t, _ in rows]
+    fresh = all(
+        fr.is_file() and fr.stat().st_mtime >= f.stat().st_mtime
+        for fr, (_, _, f) in zip(frames, rows)
+    )
+    return frames if fresh else None
 
 
 if __name__ == "__main__":

@@ -20,9 +20,23 @@ def wendland(r, h):
     return 7.0 / (4.0 * math.pi * h * h) * (1 - q / 2) ** 4 * (2 * q + 1)
 
 
-def particle_values(snap: dict, field: str) -> np.ndarray:
+def hydrostatic(run_info: dict):
+    """p_h(y) = rho0 g max(level - y, 0) of a run's still water (its config): the part a
+    dynamic-pressure frame removes."""
+    cfg = run_info.get("config", {})
+    rho0 = cfg.get("physics", {}).get("water", {}).get("rho0", 1000.0)
+    g = float(np.linalg.norm(cfg.get("physics", {}).get("gravity", [0.0, -9.81])))
+    level = cfg.get("probes", {}).get("still_water_level")
+    if level is None:
+        level = cfg.get("case", {}).get("reference_depth", 0.0)
+    return lambda y: rho0 * g * np.maximum(level - y, 0.0)
+
+
+def particle_values(snap: dict, field: str, p_hydrostatic=None) -> np.ndarray:
     if field == "pressure":
         return snap["pressure"]
+    if field == "dynamic_pressure":
+        return snap["pressure"] - p_hydrostatic(snap["points"][:, 1])
     if field == "density":
         return snap["density"]
     if field == "phase":
@@ -39,10 +53,13 @@ def to_grid(
     window,
     spacing: float | None = None,
     h_ratio: float = 2.0,
+    walls: np.ndarray | None = None,
 ):
     """(X, Y, F, S): grid nodes, interpolated values (one column per value component), kernel sum.
 
-    `values` is (n,) or (n, k); `window` = (x0, x1, y0, y1)."""
+    `values` is (n,) or (n, k); `window` = (x0, x1, y0, y1). With the wall ghosts' positions
+    (`walls`) a node next to a wall is wet when fluid and wall together fill its kernel, so the
+    water reaches the wall face instead of stopping dx/2 short of it."""
     x0, x1, y0, y1 = window
     s = spacing or dx
     h = h_ratio * dx
@@ -70,7 +87,14 @@ def to_grid(
     F = w @ vals
     with np.errstate(invalid="ignore", divide="ignore"):
         F = F / S[:, None]
-    F[S < 0.5] = np.nan
+    wet = S >= 0.5
+    if walls is not None and len(walls):
+        near = cKDTree(walls).sparse_distance_matrix(
+            cKDTree(nodes), 2 * h, output_type="coo_matrix"
+        )
+        S_w = np.bincount(near.col, weights=wendland(near.data, h) * dx * dx, minlength=len(nodes))
+        wet |= (S >= 0.15) & (S + S_w >= 0.9)
+    F[~wet] = np.nan
     return X, Y, F.reshape(X.shape + (vals.shape[1],)), S.reshape(X.shape)
 
 

@@ -3,13 +3,14 @@
 One PNG per snapshot: a contour view (particles interpolated to a grid, filled contours and
 iso-lines) or a particle view, with a colour bar in units, the time, and the walls (tank, piston,
 deck: the wall-ghost particles) drawn in grey. The colour range is fixed across frames (given
-with --range, or taken once from a few snapshots); the paper's suction views start at -1000 Pa:
+with --range, or the percentiles of every frame drawn); the paper's suction views start at -1000 Pa:
 `--range=-1000,auto` (or -800 for its Fig. 21; the `=` keeps the minus sign from
 reading as an option).
 
-Backends: matplotlib (Agg, needs no OpenGL; axes, iso-lines) and pyvista/VTK offscreen (EGL or
-OSMesa; fastest for big particle clouds). `--backend auto` uses pyvista for the particle view
-when it can open an offscreen window and matplotlib otherwise; `--backend` forces one.
+Frames are named after their snapshot (number and time). Backends: matplotlib (default; Agg,
+needs no OpenGL; axes, iso-lines) and pyvista/VTK offscreen (EGL or OSMesa; fastest for big
+particle clouds). `--backend auto` uses pyvista for the particle view when it can open an
+offscreen window and matplotlib otherwise.
 """
 
 from __future__ import annotations
@@ -21,11 +22,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .fields import particle_values, to_grid, vorticity
+from .fields import hydrostatic, particle_values, to_grid, vorticity
 from .rundir import FIELDS, UNITS, RunDir, ViewerError, run_cli
 
 LABELS = {
     "pressure": "pressure",
+    "dynamic_pressure": "dynamic pressure p − ρg(h − y)",
     "velocity": "|u|",
     "vorticity": "vorticity ω_z",
     "density": "density",
@@ -65,10 +67,12 @@ class Frame:
         hide_air: bool,
         spacing: float | None,
         pixels: int = 1400,
+        p_hydrostatic=None,
     ):
         if field not in FIELDS:
             raise ViewerError(f"--field {field!r}: one of {', '.join(FIELDS)}")
-        need = "velocity" if field in ("velocity", "vorticity") else field
+        need = {"velocity": "velocity", "vorticity": "velocity", "dynamic_pressure": "pressure"}
+        need = need.get(field, field)
         if need not in snap:
             raise ViewerError(
                 f"snapshot has no field {need!r} (fields: "
@@ -97,17 +101,18 @@ class Frame:
                 raise ViewerError(
                     "--field vorticity needs the contour view (it is computed on the grid)"
                 )
-            self.values = particle_values(snap, field)[fluid]
+            self.values = particle_values(snap, field, p_hydrostatic)[fluid]
         else:
             # grid no finer than dx/2 nor than the image's pixels (a 20 m flume on 1600 px)
             s = spacing or max(0.5 * dx, (window[1] - window[0]) / (0.8 * pixels))
             if field == "vorticity":
-                X, Y, F, _ = to_grid(self.points, snap["velocity"][fluid, :2], dx, window, s)
+                X, Y, F, _ = to_grid(
+                    self.points, snap["velocity"][fluid, :2], dx, window, s, walls=self.walls
+                )
                 self.grid = (X, Y, vorticity(F[..., 0], F[..., 1], s))
             else:
-                X, Y, F, _ = to_grid(
-                    self.points, particle_values(snap, field)[fluid], dx, window, s
-                )
+                values = particle_values(snap, field, p_hydrostatic)[fluid]
+                X, Y, F, _ = to_grid(self.points, values, dx, window, s, walls=self.walls)
                 self.grid = (X, Y, F[..., 0])
 
     def data_range(self):
@@ -298,16 +303,31 @@ def frame_size(window, size):
     return (w, h - h % 2)
 
 
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(
-        prog="python -m viewer.render", description=__doc__.splitlines()[0]
+def add_render_options(ap: argparse.ArgumentParser) -> None:
+    """The options of a frame series, shared by viewer.render and viewer.animate."""
+    ap.add_argument("run_dir", help="run directory (finished or still running)")
+    ap.add_argument(
+        "--field",
+        default="pressure",
+        help=f"what to colour by: {', '.join(FIELDS)} (dynamic_pressure: the still water's"
+        " hydrostatic pressure removed; default pressure)",
     )
-    ap.add_argument("run_dir")
-    ap.add_argument("--field", default="pressure", help="|".join(FIELDS))
-    ap.add_argument("--view", default="contour", choices=("contour", "particles"))
-    ap.add_argument("--window", help="x0,x1,y0,y1 [m] (default: the whole domain)")
-    ap.add_argument("--range", dest="vrange", help="MIN,MAX colour range; either may be 'auto'")
-    ap.add_argument("--every", type=int, default=1, help="render every N-th snapshot")
+    ap.add_argument(
+        "--view",
+        default="contour",
+        choices=("contour", "particles"),
+        help="contours on a grid, or the particles themselves (default contour)",
+    )
+    ap.add_argument("--window", help="x0,x1,y0,y1 [m] to show (default: the whole domain)")
+    ap.add_argument(
+        "--range",
+        dest="vrange",
+        help="MIN,MAX colour range, either may be 'auto' (default: the 1st-99th"
+        " percentiles over every frame drawn), e.g. --range=-1000,auto",
+    )
+    ap.add_argument("--every", type=int, default=1, help="draw every N-th snapshot")
+    ap.add_argument("--times", metavar="T0:T1", help="only snapshots with T0 <= t <= T1 [s]")
+    ap.add_argument("--at", type=float, metavar="T", help="only the snapshot nearest to T [s]")
     ap.add_argument("--hide-air", action="store_true", help="leave out air particles")
     ap.add_argument("--size", help="WxH pixels (default: 1400 wide, height from the window)")
     ap.add_argument(
@@ -315,9 +335,26 @@ def main(argv=None) -> int:
         type=float,
         help="contour grid spacing [m] (default: dx/2, or coarser to match the image's pixels)",
     )
-    ap.add_argument("--backend", default="auto", choices=("auto", "pyvista", "matplotlib"))
+    ap.add_argument(
+        "--backend",
+        default="matplotlib",
+        choices=("matplotlib", "pyvista", "auto"),
+        help="matplotlib (default, with axes), pyvista (VTK offscreen, fast for big"
+        " particle clouds) or auto (pyvista for particles when it can render)",
+    )
     ap.add_argument("--out", help="frame folder (default RUN_DIR/frames)")
-    args = ap.parse_args(argv)
+
+
+def parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(
+        prog="python -m viewer.render", description=__doc__.splitlines()[0]
+    )
+    add_render_options(ap)
+    return ap
+
+
+def main(argv=None) -> int:
+    args = parser().parse_args(argv)
 
     def body():
         written = render(args)
@@ -326,11 +363,52 @@ def main(argv=None) -> int:
     return run_cli(body)
 
 
+def select(snaps: list, every: int = 1, times: str | None = None, at: float | None = None):
+    """(index, time, file) of the snapshots to draw; index is the snapshot's own number."""
+    rows = [(k, t, f) for k, (t, f) in enumerate(snaps)]
+    if at is not None:
+        return [min(rows, key=lambda r: abs(r[1] - at))]
+    if times is not None:
+        t0, t1 = parse_pair(times.replace(":", ","), "times", 2, allow_auto=True)
+        rows = [r for r in rows if (t0 is None or r[1] >= t0) and (t1 is None or r[1] <= t1)]
+        if not rows:
+            raise ViewerError(f"--times {times}: no snapshot between those times")
+    return rows[:: max(1, every)]
+
+
+def frame_path(out: Path, args, index: int, t: float) -> Path:
+    """A frame's file, keyed to its snapshot (number and time), so frames of different
+    selections or of an earlier run never pass for each other."""
+    return out / f"{args.field}_{args.view}_{index:05d}_t{t:010.4f}.png"
+
+
+def _colour_range(args, run, rows, make) -> list:
+    """--range, with 'auto' ends from the 1st/99th percentiles of every frame to be drawn."""
+    given = parse_pair(args.vrange, "range", 2, allow_auto=True) or [None, None]
+    if None in given:
+        values = []
+        for _, t, f in rows:
+            fr = make(t, f)
+            v = fr.values if fr.view == "particles" else fr.grid[2]
+            values.append(np.asarray(v)[np.isfinite(v)].ravel())
+        v = np.concatenate(values) if values else np.zeros(0)
+        lo, hi = np.percentile(v, [1, 99]) if len(v) else (0.0, 1.0)
+        given = [
+            given[0] if given[0] is not None else float(lo),
+            given[1] if given[1] is not None else float(hi),
+        ]
+    if given[1] <= given[0]:
+        given[1] = given[0] + 1.0
+    return given
+
+
 def render(args) -> list[Path]:
     run = RunDir(args.run_dir)
-    snaps = run.snapshots()[:: max(1, args.every)]
+    rows = select(
+        run.snapshots(), args.every, getattr(args, "times", None), getattr(args, "at", None)
+    )
     dx = run.dx()
-    first = run.read(snaps[0][1])
+    first = run.read(rows[0][2])
     window = parse_pair(args.window, "window", 4) or default_window(first)
     if window[1] <= window[0] or window[3] <= window[2]:
         raise ViewerError(f"--window {args.window!r}: needs x0 < x1 and y0 < y1")
@@ -344,65 +422,50 @@ def render(args) -> list[Path]:
     size = frame_size(window, size)
     out = Path(args.out) if args.out else run.path / "frames"
     out.mkdir(parents=True, exist_ok=True)
-    given = parse_pair(args.vrange, "range", 2, allow_auto=True) or [None, None]
-    frames_for_range = [snaps[0], snaps[len(snaps) // 2], snaps[-1]]
-    vrange = list(given)
-    if None in vrange:  # one fixed range for the whole series, from a few snapshots
-        lo, hi = [], []
-        for t, f in frames_for_range:
-            a, b = Frame(
-                run.read(f),
-                t,
-                args.field,
-                args.view,
-                dx,
-                window,
-                args.hide_air,
-                args.spacing,
-                size[0],
-            ).data_range()
-            lo.append(a)
-            hi.append(b)
-        vrange = [
-            given[0] if given[0] is not None else min(lo),
-            given[1] if given[1] is not None else max(hi),
-        ]
-    if vrange[1] <= vrange[0]:
-        vrange[1] = vrange[0] + 1.0
+    p_h = hydrostatic(run.info)
+
+    def make(t, f):
+        return Frame(
+            run.read(f),
+            t,
+            args.field,
+            args.view,
+            dx,
+            window,
+            args.hide_air,
+            args.spacing,
+            size[0],
+            p_h,
+        )
+
+    vrange = _colour_range(args, run, rows, make)
     choice = args.backend
     if choice == "auto" and args.view == "contour":
         choice = "matplotlib"
     backend = pick_backend(choice, size)
     written = []
     t0 = time.perf_counter()
+    tty = sys.stderr.isatty()
     try:
-        for k, (t, f) in enumerate(snaps):
-            frame = Frame(
-                run.read(f),
-                t,
-                args.field,
-                args.view,
-                dx,
-                window,
-                args.hide_air,
-                args.spacing,
-                size[0],
-            )
-            path = out / f"{args.field}_{args.view}_{k:05d}.png"
+        for n, (k, t, f) in enumerate(rows):
+            frame = make(t, f)
+            path = frame_path(out, args, k, t)
             if backend is None:
                 draw_matplotlib(frame, path, size, vrange, run.name, "z" if run.dim == 3 else "y")
             else:
                 backend.draw(frame, path, vrange, run.name)
             written.append(path)
-            per = (time.perf_counter() - t0) / (k + 1)
-            print(
-                f"\rframe {k + 1}/{len(snaps)}  {per:.2f} s/frame  ETA"
-                f" {per * (len(snaps) - k - 1):.0f} s",
-                end="",
-                file=sys.stderr,
-                flush=True,
-            )
-        print(file=sys.stderr)
+            per = (time.perf_counter() - t0) / (n + 1)
+            if tty:  # a live counter on a terminal, nothing in a log file
+                print(
+                    f"\rframe {n + 1}/{len(rows)}  {per:.2f} s/frame  ETA"
+                    f" {per * (len(rows) - n - 1):.0f} s",
+                    end="",
+                    file=sys.stderr,
+                    flush=True,
+                )
+        if tty:
+            print(file=sys.stderr)
     finally:
         if backend is not None:
             backend.close()

@@ -7,8 +7,15 @@ import sys
 
 from taichi_sph.output.rundir import RunDir, RunDirError, read_csv  # noqa: F401
 
-FIELDS = ("pressure", "velocity", "vorticity", "density", "phase")
-UNITS = {"pressure": "Pa", "velocity": "m/s", "vorticity": "1/s", "density": "kg/m³", "phase": "-"}
+FIELDS = ("pressure", "dynamic_pressure", "velocity", "vorticity", "density", "phase")
+UNITS = {
+    "pressure": "Pa",
+    "dynamic_pressure": "Pa",
+    "velocity": "m/s",
+    "vorticity": "1/s",
+    "density": "kg/m³",
+    "phase": "-",
+}
 
 
 # a run directory that cannot be shown as asked (reported as one line, no traceback)
