@@ -82,6 +82,11 @@ def parse_args(argv=None):
         action="store_true",
         help="live particle view (Taichi GGUI: needs a display and Vulkan)",
     )
+    ap.add_argument(
+        "--live-window",
+        metavar="X0,X1,Y0,Y1",
+        help="the part of the domain the live view shows [m] (default: the walls and water)",
+    )
     return ap.parse_args(argv)
 
 
@@ -148,6 +153,18 @@ def _versions() -> dict:
         "python": platform.python_version(),
         "platform": platform.platform(),
     }
+
+
+def _live_window(text: str | None):
+    if text is None:
+        return None
+    try:
+        box = [float(v) for v in text.split(",")]
+    except ValueError:
+        box = []
+    if len(box) != 4 or box[1] <= box[0] or box[3] <= box[2]:
+        raise ConfigError(f"--live-window {text!r}: expected X0,X1,Y0,Y1 with X0 < X1, Y0 < Y1")
+    return box
 
 
 def _build_case(cfg: dict, args):
@@ -390,6 +407,7 @@ def _execute(args, case, run_dir: Path, info: dict, record: dict, started, resum
                 quiet=args.quiet,
                 live=args.live,
                 start_time=started["t"] if started else 0.0,
+                live_window=_live_window(args.live_window),
             )
             record.update(
                 dt=sim.solver.dt, resumed_from=sim.resumed_from, probe_units=sim.probe_units()
@@ -437,6 +455,7 @@ def main(argv=None) -> int:
         branch = _check_branch(args, run_dir, public_cfg)
         _check_resume(args, run_dir / "run.json", public_cfg)
         _check_run_dir(args, run_dir)
+        _live_window(args.live_window)
         info = _start_backend(cfg)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)

@@ -34,6 +34,7 @@ class Simulation:
         quiet: bool = False,
         live: bool = False,
         start_time: float = 0.0,
+        live_window=None,
     ):
         self.case, self.run_dir, self.info = case, Path(run_dir), info
         self.out_cfg = case.output
@@ -54,7 +55,7 @@ class Simulation:
             f.name: output.ProbeCSV(self.run_dir / f"probes/{f.name}.csv", f.columns, f.units)
             for f in self.probes
         }
-        self.live = self._live_view() if live else None
+        self.live = self._live_view(live_window) if live else None
         self.progress = Progress(
             self.end_time,
             case.counts["total"],
@@ -72,13 +73,20 @@ class Simulation:
         if not resume:  # a new run starts from no records of its own (the user's files stay)
             run_lock.clear(self.run_dir)
 
-    def _live_view(self):
+    def _live_view(self, window=None):
+        """The live view of the walls and water (x and the vertical), or of `window`
+        (x0, x1, y0, y1 [m])."""
         from taichi_sph.runner.live import LiveView
 
         water = self.case.phases[0]
         g_abs = float(np.linalg.norm(self.case.gravity))
-        p_range = max(water.rho0 * g_abs * self.case.reference_depth, 0.01 * water.B)
-        return LiveView(self.solver.ps, self.case.domain_lo, self.case.domain_hi, p_range)
+        p_floor = max(water.rho0 * g_abs * self.case.reference_depth, 0.01 * water.B)
+        if window is not None:
+            lo, hi = np.array([window[0], window[2]]), np.array([window[1], window[3]])
+        else:
+            pos = self.case.arrays["pos"][:, [0, self.case.dim - 1]]
+            lo, hi = pos.min(axis=0), pos.max(axis=0)
+        return LiveView(self.solver.ps, lo, hi, p_floor, self.case.dx)
 
     # ------------------------------------------------------------------ schedule
     def _due(self, key: str, interval: float, t: float) -> bool:
@@ -185,7 +193,7 @@ class Simulation:
                     s.events.clear()
                 self.progress.update(s.t, s.steps, s.dt)
                 if self.live is not None and s.steps % 10 == 0:
-                    self.live.update()
+                    self.live.update(s.t, s.steps)
                 if heartbeat is not None and time.perf_counter() - beat > HEARTBEAT_S:
                     heartbeat(s.t)
                     beat = time.perf_counter()
