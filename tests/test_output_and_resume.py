@@ -332,3 +332,9 @@ def test_out_that_is_a_file_is_one_line(tmp_path):
     target.write_text("")
     res = simulate(target, "--end-time", "0.05")
     assert res.returncode == 2 and "is a file" in res.stderr and "Traceback" not in res.stderr
+
+
+def test_an_unwritable_run_directory_is_one_line_and_exit_4(tmp_path):
+    res = simulate("/proc/taichi_sph_cannot_write_here/run", "--end-time", "0.05")
+    assert res.returncode == 4 and "cannot write there" in res.stderr
+    assert "Traceback" not in res.stderr and len(res.stderr.strip().splitlines()) <= 3

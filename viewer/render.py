@@ -404,6 +404,9 @@ def _colour_range(args, run, rows, make) -> list:
 
 def render(args) -> list[Path]:
     run = RunDir(args.run_dir)
+    state = run.state()
+    if state != "complete":  # e.g. "stopped at t = 12.5 s (its last checkpoint): ..."
+        print(f"{run.path}: {state}", file=sys.stderr)
     rows = select(
         run.snapshots(), args.every, getattr(args, "times", None), getattr(args, "at", None)
     )

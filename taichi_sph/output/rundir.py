@@ -42,6 +42,13 @@ class RunDir:
         self.name = self.info.get("config", {}).get("case", {}).get("name", self.path.name)
         self.dim = self.info.get("config", {}).get("case", {}).get("dim", 2)
 
+    def state(self) -> str:
+        """One line: complete, running (pid, host), interrupted or failed at t, or stopped at t
+        without a word (a stale 'running')."""
+        from taichi_sph.output import run_lock
+
+        return run_lock.describe(self.path, self.info)
+
     # ------------------------------------------------------------------ snapshots
     def snapshots(self) -> list[tuple[float, Path]]:
         """(time, file) of every snapshot, from the .pvd index (or the files, if it is missing)."""

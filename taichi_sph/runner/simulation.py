@@ -188,6 +188,10 @@ class Simulation:
                 s.begin_step()
                 self._record()
                 s.finish_step()
+                if s.steps == steps0 + 1:  # kernels compile on their first launch
+                    s.events.append(
+                        f"first step (with the JIT compile) {time.perf_counter() - wall0:.1f} s"
+                    )
                 if s.events:
                     self.progress.message(s.events)
                     s.events.clear()
