@@ -375,12 +375,15 @@ def _finish(run_dir: Path, record: dict, summary: dict, setup_s: float, t0: floa
 def _stopped(run_dir: Path, record: dict, status: str, message: str, code: int) -> int:
     """Record how the run ended (when run.json can still be written) and say it in one line."""
     record.update(status=status, error=message)
+    for tmp in list(run_dir.rglob("*.tmp")) + list(run_dir.rglob("*.tmp.npz")):
+        tmp.unlink(missing_ok=True)  # first: a full disk gets its space back
     try:
         _write_record(run_dir / "run.json", record)
-    except OSError:
-        pass
-    for tmp in list(run_dir.rglob("*.tmp")) + list(run_dir.rglob("*.tmp.npz")):
-        tmp.unlink(missing_ok=True)
+    except OSError:  # no room for a second copy: rewrite the file in place
+        try:
+            (run_dir / "run.json").write_text(json.dumps(record, indent=2, default=str))
+        except OSError:
+            pass
     print(f"{'error: ' if code in (3, 4) else ''}{message}", file=sys.stderr)
     return code
 

@@ -338,3 +338,22 @@ def test_an_unwritable_run_directory_is_one_line_and_exit_4(tmp_path):
     res = simulate("/proc/taichi_sph_cannot_write_here/run", "--end-time", "0.05")
     assert res.returncode == 4 and "cannot write there" in res.stderr
     assert "Traceback" not in res.stderr and len(res.stderr.strip().splitlines()) <= 3
+
+
+def test_a_full_disk_ends_the_run_with_one_line_exit_4_and_no_temporaries(tmp_path):
+    disk = tmp_path / "disk"
+    disk.mkdir()
+    mounted = subprocess.run(
+        ["mount", "-t", "tmpfs", "-o", "size=160k", "tmpfs", str(disk)], capture_output=True
+    )
+    if mounted.returncode != 0:
+        pytest.skip("cannot mount a small tmpfs here (needs root)")
+    try:
+        res = simulate(disk / "run", "--end-time", "2", "--set", "output.snapshot_interval=0.01")
+        assert res.returncode == 4, res.stderr
+        assert "writing the run directory" in res.stderr and "Traceback" not in res.stderr
+        assert not list(disk.rglob("*.tmp")) and not list(disk.rglob("*.tmp.npz"))
+        info = json.loads((disk / "run" / "run.json").read_text())
+        assert info["status"] == "failed" and "No space left" in info["error"]
+    finally:
+        subprocess.run(["umount", str(disk)], capture_output=True)

@@ -42,6 +42,10 @@ def test_the_shipped_main_job_needs_the_resolution_of_its_piston():
         ),
         (["walls.2.box=[1.2, 0.37, 1.6, 0.40]"], ["walls[2] (platform)", "needs H/dx >="]),
         (["walls.0.layers=2"], ["walls[0].layers = 2", "4 dx"]),
+        (
+            ["walls.1.box=[-0.1, 0.03, 0.0, 0.8]"],
+            ["walls[1] (piston) and walls[0] (flume)", "0.03 m gap", "H/dx >= 20"],
+        ),
     ],
 )
 def test_a_misplaced_or_unresolved_item_stops_the_case_naming_it(sets, words):

@@ -20,10 +20,20 @@ from taichi_sph.output.rundir import UNITS_PREFIX
 SNAPSHOT_FIELDS = ("pressure", "velocity", "density", "phase", "kind", "free_surface")
 
 
+def _replace_via(tmp: Path, path: Path, write) -> None:
+    """write() the temporary file, then rename it into place; a failed write (a full disk)
+    leaves neither a torn file nor the temporary."""
+    try:
+        write()
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
 def atomic_write_text(path: Path, text: str) -> None:
     tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+    _replace_via(tmp, path, lambda: tmp.write_text(text))
 
 
 def write_json(path: Path, data: dict) -> None:
@@ -103,8 +113,7 @@ def write_vtu(path: Path, fields: dict, dim: int) -> None:
     }
     mesh = meshio.Mesh(pts, [("vertex", np.arange(n).reshape(-1, 1))], point_data=data)
     tmp = path.with_name(path.name + ".tmp")
-    meshio.write(tmp, mesh, file_format="vtu")
-    os.replace(tmp, path)
+    _replace_via(tmp, path, lambda: meshio.write(tmp, mesh, file_format="vtu"))
 
 
 def write_pvd(path: Path, entries: list[tuple[float, str]]) -> None:
@@ -122,8 +131,7 @@ def save_checkpoint(directory: Path, step: int, arrays: dict, meta: dict, keep: 
     directory.mkdir(parents=True, exist_ok=True)
     path = directory / f"ckpt_{step:09d}.npz"
     tmp = directory / f"ckpt_{step:09d}.tmp.npz"
-    np.savez(tmp, **arrays)
-    os.replace(tmp, path)
+    _replace_via(tmp, path, lambda: np.savez(tmp, **arrays))
     write_json(directory / "latest.json", dict(meta, file=path.name, step=step))
     for old in sorted(directory.glob("ckpt_*.npz"))[:-keep]:
         if ".tmp" not in old.name:

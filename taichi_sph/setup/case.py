@@ -459,6 +459,43 @@ def _wall_box(w: dict, dim: int):
     return lo, hi
 
 
+def _gaps(cfg: dict, dim: int):
+    """(i, j, gap [m]) between each rectangle body and the tanks' inner faces and the other
+    rectangles, along an axis where their extents overlap on the other axes."""
+    rects = [
+        (b, *_split(w["box"], dim)) for b, w in enumerate(cfg["walls"]) if w["type"] == "rectangle"
+    ]
+    for b, lo, hi in rects:
+        for t, tlo, thi in _tank_boxes(cfg, dim):
+            for a in range(dim):
+                others = [k for k in range(dim) if k != a]
+                if all(lo[k] < thi[k] and hi[k] > tlo[k] for k in others):
+                    yield b, t, float(lo[a] - tlo[a])
+                    if np.isfinite(thi[a]):
+                        yield b, t, float(thi[a] - hi[a])
+        for c, clo, chi in rects:
+            if c <= b:
+                continue
+            for a in range(dim):
+                others = [k for k in range(dim) if k != a]
+                if all(lo[k] < chi[k] and hi[k] > clo[k] for k in others):
+                    yield b, c, float(max(clo[a] - hi[a], lo[a] - chi[a]))
+
+
+def check_gaps(cfg: dict, dx: float) -> None:
+    """A slot between two walls narrower than 2 dx cannot hold resolved water: it leaks."""
+    dim, depth = cfg["case"]["dim"], cfg["case"]["reference_depth"]
+    names = [w["name"] for w in cfg["walls"]]
+    for i, j, gap in _gaps(cfg, dim):
+        if 1e-9 < gap < 2.0 * dx - 1e-9:
+            raise ConfigError(
+                f"walls[{i}] ({names[i]}) and walls[{j}] ({names[j]}) leave a {gap:.4g} m gap,"
+                f" under 2 dx = {2 * dx:.4g} m at H/dx = {cfg['resolution']['h_over_dx']:g}:"
+                f" water leaks through it; close it or use H/dx >= "
+                f"{math.ceil(200 * depth / gap) / 100:g}"
+            )
+
+
 def _tank_boxes(cfg: dict, dim: int) -> list:
     return [(b, *_wall_box(w, dim)) for b, w in enumerate(cfg["walls"]) if w["type"] == "tank"]
 
@@ -537,6 +574,7 @@ def build(cfg: dict) -> Case:
     g = np.asarray(phys["gravity"], float)
     g_abs = float(np.linalg.norm(g))
     check_resolution(cfg, dx, h)
+    check_gaps(cfg, dx)
     ghosts, bodies, walls, solids = _walls(cfg, dx, dim, paddle_signal(cfg, g_abs))
     arrays = _particle_arrays(cfg, dx, dim, phases, g_abs, ghosts, bodies, solids)
     lo, hi = _domain(cfg, arrays, h, walls, dim)
