@@ -210,3 +210,8 @@ def test_a_file_that_is_not_utf8_is_named_with_its_line(tmp_path):
         cwd=ROOT,
     )
     assert r.returncode == 2 and "Traceback" not in r.stderr and "UTF-8" in r.stderr
+
+
+def test_flume_and_deck_cases_remove_escaped_spray():
+    for name in ("regular_h050", "focused_h065", "focused_h070_sph", "h065", "h070"):
+        assert load_case(CONFIGS / f"{name}.yaml")["runtime"]["escaped"] == "remove", name

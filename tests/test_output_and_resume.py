@@ -257,9 +257,11 @@ def test_sigterm_stops_at_a_step_with_a_checkpoint_and_resume_is_bit_identical(f
     # the checkpoint is the interrupt's own step: nothing simulated is lost
     t_stop = json.loads(latest.read_text())["t"]
     assert f"t = {t_stop:.6g} s" in err
-    res = simulate(tmp_path, "--end-time", "0.8", "--resume")
+    # runtime.escaped may change on --resume (a run stopped by an escaping particle goes on)
+    res = simulate(tmp_path, "--end-time", "0.8", "--resume", "--set", "runtime.escaped=remove")
     assert res.returncode == 0, res.stderr
     assert f"resumed from t = {t_stop:.6g} s" in res.stderr
+    assert "first step (with the JIT compile)" in res.stderr
     a = (full_run / "probes/pressure.csv").read_text()
     assert (tmp_path / "probes/pressure.csv").read_text() == a
 

@@ -376,3 +376,15 @@ def test_live_view_under_xvfb_shows_the_water_in_colour(tmp_path):
     px_per_m = 0.9 * w / 3.22  # the window is width-limited: 3.22 m over 90 % of the width
     water = 1.2 * 0.6 * px_per_m**2  # the column's area (conserved) in pixels
     assert coloured > 0.6 * water, (coloured, water)
+
+
+def test_render_writes_no_carriage_returns_into_a_log(tmp_path):
+    run = hydrostatic_run(tmp_path, frames=2)
+    r = subprocess.run(
+        [sys.executable, "-m", "viewer.render", str(run), "--size", "320x240"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
+    assert r.returncode == 0, r.stderr
+    assert "\r" not in r.stdout + r.stderr and "wrote 2 frames" in r.stdout
