@@ -20,14 +20,20 @@ def init(
 ) -> dict:
     """Start Taichi once; return {'arch': ..., 'precision': ...} of what actually runs.
 
-    `auto` tries cuda, then vulkan, then cpu, and says which one it got. A named GPU backend
-    that is unavailable is an error, not a silent fall-back to the CPU. `profile` turns on
+    `auto` tries cuda, then vulkan (f32 fields only), then cpu, and says which one it got. A
+    named GPU backend that is unavailable is an error, not a silent fall-back to the CPU;
+    float64 fields on Vulkan are refused (its shaders have no f64 pow). `profile` turns on
     Taichi's kernel profiler (benchmarks only: it times every launch).
     """
     import taichi as ti
 
     if arch not in ARCHS:
         raise BackendError(f"--arch {arch!r}: must be one of {', '.join(ARCHS)}")
+    if arch == "vulkan" and precision == "f64":
+        raise BackendError(
+            "--arch vulkan: runtime.precision f64 is not available there (Vulkan shaders have"
+            " no float64 pow for the equation of state); use --set runtime.precision=f32"
+        )
     fp = ti.f64 if precision == "f64" else ti.f32
     kwargs = dict(
         default_fp=fp,
@@ -44,7 +50,7 @@ def init(
         "cpu": [ti.cpu],
         "cuda": [ti.cuda],
         "vulkan": [ti.vulkan],
-        "auto": [ti.cuda, ti.vulkan, ti.cpu],
+        "auto": ([ti.cuda, ti.vulkan, ti.cpu] if precision == "f32" else [ti.cuda, ti.cpu]),
     }[arch]
     for cand in candidates:
         try:
