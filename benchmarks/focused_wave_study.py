@@ -21,7 +21,6 @@ Writes focused_wave_study.md/.json and one plot per case (gauges against both pr
 
 import argparse
 import json
-import subprocess
 import sys
 from pathlib import Path
 
@@ -31,6 +30,7 @@ from taichi_sph.flume import paddle as wm
 from taichi_sph.flume.crests import crests
 from taichi_sph.setup.config import load_case
 from validation.references import T_CHAR, load_probe_csv, run_viscosity, run_wall_s
+from validation.runs import simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -212,27 +212,7 @@ def main(argv=None) -> int:
         for res in [r.strip() for r in args.resolutions.split(",") if r.strip()]:
             run = out / f"{name.replace(':', '_')}_h{res}"
             if not args.skip_run:
-                subprocess.run(
-                    [
-                        sys.executable,
-                        "-m",
-                        "taichi_sph.simulate",
-                        "--overwrite",  # a study reruns into its own run directories
-                        str(case),
-                        "--out",
-                        str(run),
-                        "--resolution",
-                        res,
-                        "--end-time",
-                        args.end_time,
-                        "--arch",
-                        args.arch,
-                        "--quiet",
-                        *extra,
-                    ],
-                    check=True,
-                    cwd=ROOT,
-                )
+                simulate(case, run, res, *extra, end_time=args.end_time, arch=args.arch)
             if not (run / "probes/gauges.csv").is_file():
                 print(f"{name} H/dx = {res}: no run in {run}", file=sys.stderr)
                 continue

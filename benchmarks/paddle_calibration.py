@@ -19,7 +19,6 @@ Measured at H/dx = 25 for focused_h070: it does not converge there
 
 import argparse
 import json
-import subprocess
 import sys
 from pathlib import Path
 
@@ -29,6 +28,7 @@ from taichi_sph.flume import paddle as wm
 from taichi_sph.setup.config import load_case
 from taichi_sph.tools import paddle_correction as pc
 from validation.references import load_probe_csv, run_wall_s
+from validation.runs import simulate as run_case
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -72,27 +72,7 @@ def main(argv=None) -> int:
     out.mkdir(parents=True, exist_ok=True)
 
     def simulate(run: Path, *extra: str) -> None:
-        subprocess.run(
-            [
-                sys.executable,
-                "-m",
-                "taichi_sph.simulate",
-                "--overwrite",  # a study reruns into its own run directories
-                str(case),
-                "--out",
-                str(run),
-                "--resolution",
-                args.resolution,
-                "--end-time",
-                str(args.end_time),
-                "--arch",
-                args.arch,
-                "--quiet",
-                *extra,
-            ],
-            check=True,
-            cwd=ROOT,
-        )
+        run_case(case, run, args.resolution, *extra, end_time=args.end_time, arch=args.arch)
 
     run = Path(args.start_run) if args.start_run else out / "it0"
     if not args.start_run:

@@ -38,7 +38,6 @@ absorber's reflection is back at WG1 from 12.3 s:
 import argparse
 import json
 import math
-import subprocess
 import sys
 from pathlib import Path
 
@@ -47,6 +46,7 @@ import numpy as np
 from taichi_sph.flume import paddle as wm
 from taichi_sph.setup.config import load_case
 from validation.references import load_probe_csv, run_viscosity, run_wall_s
+from validation.runs import simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -298,25 +298,7 @@ def main(argv=None) -> int:
             extra = [a for s_ in sets for a in ("--set", s_)]
             if args.end_time is not None:
                 extra += ["--end-time", str(args.end_time)]
-            subprocess.run(
-                [
-                    sys.executable,
-                    "-m",
-                    "taichi_sph.simulate",
-                    "--overwrite",  # a study reruns into its own run directories
-                    str(CASE),
-                    "--out",
-                    str(run),
-                    "--resolution",
-                    res,
-                    "--arch",
-                    args.arch,
-                    "--quiet",
-                    *extra,
-                ],
-                check=True,
-                cwd=ROOT,
-            )
+            simulate(CASE, run, res, *extra, arch=args.arch)
         if not (run / "probes/gauges.csv").is_file():
             print(f"H/dx = {res}: no run in {run}", file=sys.stderr)
             continue

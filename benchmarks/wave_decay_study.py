@@ -20,7 +20,6 @@ At H/dx = 25 a run takes ~9 min on 2 cores (20 m, 12 s), at 50 about an hour.
 import argparse
 import json
 import math
-import subprocess
 import sys
 from pathlib import Path
 
@@ -30,6 +29,7 @@ from benchmarks.regular_wave_study import harmonic, reflection_back
 from taichi_sph.flume import paddle as wm
 from taichi_sph.setup.config import load_case
 from validation.references import load_probe_csv, run_viscosity
+from validation.runs import simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -148,25 +148,7 @@ def main(argv=None) -> int:
     run = out / tag
     if not args.skip_run:
         extra = [a for s_ in sets for a in ("--set", s_)]
-        subprocess.run(
-            [
-                sys.executable,
-                "-m",
-                "taichi_sph.simulate",
-                "--overwrite",  # a study reruns into its own run directories
-                str(CASE),
-                "--out",
-                str(run),
-                "--resolution",
-                args.resolution,
-                "--arch",
-                args.arch,
-                "--quiet",
-                *extra,
-            ],
-            check=True,
-            cwd=ROOT,
-        )
+        simulate(CASE, run, args.resolution, *extra, arch=args.arch)
     if not (run / "probes/gauges.csv").is_file():
         print(f"no run in {run}", file=sys.stderr)
         return 1

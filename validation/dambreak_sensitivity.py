@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from validation import references as R
+from validation.runs import simulate_cmd
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -62,20 +63,7 @@ def run_variant(
         "case: {end_time: 0.8}\n"
         "output: {snapshot_interval: 0.02, checkpoint_interval: 0.0}\n" + EXTRA_PROBES + extra
     )
-    cmd = [
-        sys.executable,
-        "-m",
-        "taichi_sph.simulate",
-        "--overwrite",  # a study reruns into its own run directories
-        str(case),
-        "--out",
-        str(out / name),
-        "--resolution",
-        f"{resolution:g}",
-        "--quiet",
-        "--set",
-        "runtime.threads=1",
-    ]
+    cmd = simulate_cmd(case, out / name, f"{resolution:g}", "--set", "runtime.threads=1")
     for s in sets:
         cmd += ["--set", s]
     return subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)

@@ -7,13 +7,13 @@ python -m validation.jet_impact_report [--resolutions 10,20,40] [--out validatio
 
 import argparse
 import json
-import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 
 from validation.references import impinging_jet_pressure, jet_impact_errors, run_wall_s
+from validation.runs import simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -32,24 +32,7 @@ def main(argv=None) -> int:
     for res in [r.strip() for r in a.resolutions.split(",") if r.strip()]:
         run = out / f"b{res}"
         if not a.skip_run:
-            subprocess.run(
-                [
-                    sys.executable,
-                    "-m",
-                    "taichi_sph.simulate",
-                    "--overwrite",  # a study reruns into its own run directories
-                    str(ROOT / "configs/jet_impact.yaml"),
-                    "--out",
-                    str(run),
-                    "--resolution",
-                    res,
-                    "--arch",
-                    a.arch,
-                    "--quiet",
-                ],
-                check=True,
-                cwd=ROOT,
-            )
+            simulate(ROOT / "configs/jet_impact.yaml", run, res, arch=a.arch)
         e = jet_impact_errors(run)
         info = json.loads((run / "run.json").read_text())
         e["particles"], e["wall_s"] = info["particles"]["total"], run_wall_s(info["summary"])
