@@ -13,6 +13,8 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -24,6 +26,31 @@ def print_profile(wall: float) -> None:
     ti.profiler.print_kernel_profiler_info("count")
     total = ti.profiler.get_kernel_profiler_total_time()
     print(f"    kernels {total:.2f} s of {wall:.2f} s wall ({100 * total / wall:.0f} %)")
+
+
+def field_bytes(objects) -> int:
+    """Bytes of the Taichi fields held by these objects (their attributes, one level down)."""
+    import taichi as ti
+
+    total, seen = 0, set()
+    for obj in objects:
+        values = list(vars(obj).values())
+        values += [v for d in values if isinstance(d, dict) for v in d.values()]  # scratch
+        for f in values:
+            if id(f) in seen or not isinstance(f, (ti.Field, ti.MatrixField)):
+                continue
+            seen.add(id(f))
+            n = int(np.prod(f.shape)) if f.shape else 1
+            comps = f.n * f.m if isinstance(f, ti.MatrixField) else 1
+            total += n * comps * (8 if f.dtype in (ti.f64, ti.i64) else 4)
+    return total
+
+
+def bytes_per_particle(solver) -> float:
+    """The solver's own fields (particle store, cell grid, RK registers) per particle of
+    capacity: what a run of N particles needs on the device, N times this."""
+    parts = [solver.ps, solver.grid]
+    return field_bytes(parts) / solver.ps.capacity
 
 
 def resolution_for(case_path, target: int) -> float:
@@ -98,9 +125,11 @@ def main(argv=None):
             "compile_s": compile_s,
             "arch": info["arch"],
             "precision": info["precision"],
+            "bytes_per_particle": bytes_per_particle(solver),
         }
         records.append(rec)
         print(
+            f"{rec['bytes_per_particle']:6.0f} B/particle  "
             f"{n:9d} particles  {a.steps} steps  {wall:8.2f} s  "
             f"{rec['particle_steps_per_s']:10.3g} particle-steps/s  (warm-up {compile_s:.1f} s)",
             flush=True,
