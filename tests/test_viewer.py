@@ -348,7 +348,7 @@ def test_live_view_under_xvfb_shows_the_water_in_colour(tmp_path):
                 sys.executable,
                 "-m",
                 "taichi_sph.simulate",
-                "configs/dambreak_buchner.yaml",
+                str(ROOT / "configs/dambreak_buchner.yaml"),
                 "--out",
                 str(tmp_path / "run"),
                 "--end-time",
@@ -358,7 +358,7 @@ def test_live_view_under_xvfb_shows_the_water_in_colour(tmp_path):
                 "0,3.22,0,0.8",
                 "--quiet",
             ],
-            cwd=ROOT,
+            cwd=tmp_path,  # GGUI leaves its imgui.ini in the working directory
             capture_output=True,
             text=True,
             env=env,
