@@ -467,8 +467,6 @@ def main(argv=None) -> int:
 
     try:
         run_dir.mkdir(parents=True, exist_ok=True)
-        if args.overwrite and not args.resume:
-            run_lock.clear(run_dir)
         if args.resume:
             old = json.loads((run_dir / "run.json").read_text())
             print(f"{run_dir}: {run_lock.describe(run_dir, old)}", file=sys.stderr)

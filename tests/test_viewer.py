@@ -275,7 +275,7 @@ def test_the_colour_range_covers_every_frame_drawn(tmp_path):
             self.values = run.read(f)["pressure"] * peak.get(k, 1.0)
 
     args = argparse.Namespace(vrange=None)
-    lo, hi = render._colour_range(args, run, rows, F)
+    lo, hi = render._colour_range(args, rows, F)
     assert hi > 5 * 1000 * 9.81 * H
 
 

@@ -382,8 +382,9 @@ def frame_path(out: Path, args, index: int, t: float) -> Path:
     return out / f"{args.field}_{args.view}_{index:05d}_t{t:010.4f}.png"
 
 
-def _colour_range(args, run, rows, make) -> list:
-    """--range, with 'auto' ends from the 1st/99th percentiles of every frame to be drawn."""
+def _colour_range(args, rows, make) -> list:
+    """--range, with 'auto' ends from the 1st/99th percentiles of every frame to be drawn
+    (`make(t, file)` gives a frame's values: the particles', so no grid is built twice)."""
     given = parse_pair(args.vrange, "range", 2, allow_auto=True) or [None, None]
     if None in given:
         values = []
@@ -441,7 +442,13 @@ def render(args) -> list[Path]:
             p_h,
         )
 
-    vrange = _colour_range(args, run, rows, make)
+    def values_of(t, f):  # the contour grid only where the field lives on it (vorticity)
+        view = "contour" if args.field == "vorticity" else "particles"
+        return Frame(
+            run.read(f), t, args.field, view, dx, window, args.hide_air, args.spacing, size[0], p_h
+        )
+
+    vrange = _colour_range(args, rows, values_of)
     choice = args.backend
     if choice == "auto" and args.view == "contour":
         choice = "matplotlib"

@@ -25,7 +25,7 @@ import taichi as ti
 from taichi_sph.scheme import kernel as K
 from taichi_sph.scheme.neighbours import CellGrid
 from taichi_sph.scheme.particles import ESCAPED, FLUID, MAX_BODIES, WATER, Particles
-from taichi_sph.setup.case import sample_points
+from taichi_sph.setup.case import sample_points, through_walls
 
 DRY_LIMIT = 0.1
 
@@ -479,20 +479,7 @@ class Diagnostics(ProbeFamily):
         self.in_walls = 0
 
     def _through_walls(self, x: np.ndarray, t: float) -> np.ndarray:
-        """Mask of the fluid positions x that lie inside a body or outside every tank."""
-        bad = np.zeros(len(x), bool)
-        tanks = [w for w in self.case.walls if w.kind == "tank"]
-        if tanks:
-            inside = np.zeros(len(x), bool)
-            for w in tanks:
-                inside |= np.all((x > w.lo) & (x < w.hi), axis=1)
-            bad |= ~inside
-        margin = 0.5 * self.case.dx
-        for w in self.case.walls:
-            if w.kind == "rectangle":
-                d = np.asarray(w.motion.state(t)[0])[: self.case.dim]
-                bad |= np.all((x > w.lo + d + margin) & (x < w.hi + d - margin), axis=1)
-        return bad
+        return through_walls(x, self.case.walls, self.case.dx, t)
 
     def sample(self, t: float) -> list:
         state = self.solver.state(("pos", "vel", "rho", "mass", "kind", "fs"))

@@ -14,17 +14,6 @@ from pathlib import Path
 
 HEARTBEAT_S = 30.0  # a live run rewrites its lock at least this often (wall seconds)
 STALE_S = 600.0  # a lock not refreshed for this long is a run that stopped
-PROBE_FILES = (
-    "pressure",
-    "velocity",
-    "gauges",
-    "paddle",
-    "front",
-    "forces",
-    "green_water",
-    "regions",
-    "diagnostics",
-)
 
 
 def new_lock() -> dict:
@@ -79,12 +68,23 @@ def describe(run_dir: Path, info: dict) -> str:
     return status
 
 
+def _solver_csv(path: Path) -> bool:
+    """A probe CSV a run wrote: it opens with the units line (or, from runs before units were
+    written, with the `time,` header)."""
+    try:
+        with open(path, encoding="utf-8", errors="replace") as fh:
+            first = fh.readline()
+    except OSError:
+        return False
+    return first.startswith("# units:") or first.startswith("time,")
+
+
 def solver_files(run_dir: Path) -> list[Path]:
     """The files a run writes in its directory (and its temporaries); nothing else there is
     ever deleted."""
     d = Path(run_dir)
     files = [d / "run.json", d / "snapshots.pvd", d / "checkpoints" / "latest.json"]
-    files += [d / "probes" / f"{name}.csv" for name in PROBE_FILES]
+    files += [f for f in sorted((d / "probes").glob("*.csv")) if _solver_csv(f)]
     files += sorted((d / "snapshots").glob("snap_*.vtu"))
     files += sorted((d / "checkpoints").glob("ckpt_*.npz"))
     files += sorted(d.rglob("*.tmp")) + sorted(d.rglob("*.tmp.npz"))

@@ -121,4 +121,4 @@ class Particles:
             self.rho0[k] = ph.rho0
             self.gamma[k] = ph.gamma
             self.c0[k] = ph.c0
-            self.B[k] = ph.c0**2 * ph.rho0 / ph.gamma
+            self.B[k] = ph.B

@@ -33,8 +33,8 @@ class Phase:
 
     @property
     def B(self) -> float:  # noqa: N802 - the paper's symbol
-        """Stiffness c0^2 rho0 / gamma [Pa]."""
-        return eos.stiffness(self.rho0, self.c0, self.gamma)
+        """Stiffness c0^2 rho0 / gamma [Pa], as the kernels' EOS takes it."""
+        return self.c0**2 * self.rho0 / self.gamma
 
 
 @dataclass
@@ -459,45 +459,51 @@ def _wall_box(w: dict, dim: int):
     return lo, hi
 
 
-def _gaps(cfg: dict, dim: int):
+def through_walls(points: np.ndarray, walls: list, dx: float, t: float = 0.0) -> np.ndarray:
+    """Mask of fluid positions that no water may have: outside every tank (when there is one)
+    or deeper than dx/2 inside a solid body at time t."""
+    bad = np.zeros(len(points), bool)
+    tanks = [w for w in walls if w.kind == "tank"]
+    if tanks:
+        bad = ~np.any([_inside(points, w.lo, w.hi) for w in tanks], axis=0)
+    for w in walls:
+        if w.kind == "rectangle":
+            d = np.asarray(w.motion.state(t)[0])[: points.shape[1]]
+            bad |= _inside(points, w.lo + d, w.hi + d, 0.5 * dx)
+    return bad
+
+
+def _gaps(walls: list):
     """(i, j, gap [m]) between each rectangle body and the tanks' inner faces and the other
     rectangles, along an axis where their extents overlap on the other axes."""
-    rects = [
-        (b, *_split(w["box"], dim)) for b, w in enumerate(cfg["walls"]) if w["type"] == "rectangle"
-    ]
-    for b, lo, hi in rects:
-        for t, tlo, thi in _tank_boxes(cfg, dim):
+    rects = [(b, w) for b, w in enumerate(walls) if w.kind == "rectangle"]
+    tanks = [(b, w) for b, w in enumerate(walls) if w.kind == "tank"]
+    for b, r in rects:
+        dim = len(r.lo)
+        for t, w in tanks + [(c, o) for c, o in rects if c > b]:
             for a in range(dim):
                 others = [k for k in range(dim) if k != a]
-                if all(lo[k] < thi[k] and hi[k] > tlo[k] for k in others):
-                    yield b, t, float(lo[a] - tlo[a])
-                    if np.isfinite(thi[a]):
-                        yield b, t, float(thi[a] - hi[a])
-        for c, clo, chi in rects:
-            if c <= b:
-                continue
-            for a in range(dim):
-                others = [k for k in range(dim) if k != a]
-                if all(lo[k] < chi[k] and hi[k] > clo[k] for k in others):
-                    yield b, c, float(max(clo[a] - hi[a], lo[a] - chi[a]))
+                if not all(r.lo[k] < w.hi[k] and r.hi[k] > w.lo[k] for k in others):
+                    continue
+                if w.kind == "tank":
+                    yield b, t, float(r.lo[a] - w.lo[a])
+                    if np.isfinite(w.hi[a]):
+                        yield b, t, float(w.hi[a] - r.hi[a])
+                else:
+                    yield b, t, float(max(w.lo[a] - r.hi[a], r.lo[a] - w.hi[a]))
 
 
-def check_gaps(cfg: dict, dx: float) -> None:
+def check_gaps(cfg: dict, walls: list, dx: float) -> None:
     """A slot between two walls narrower than 2 dx cannot hold resolved water: it leaks."""
-    dim, depth = cfg["case"]["dim"], cfg["case"]["reference_depth"]
-    names = [w["name"] for w in cfg["walls"]]
-    for i, j, gap in _gaps(cfg, dim):
+    depth = cfg["case"]["reference_depth"]
+    for i, j, gap in _gaps(walls):
         if 1e-9 < gap < 2.0 * dx - 1e-9:
             raise ConfigError(
-                f"walls[{i}] ({names[i]}) and walls[{j}] ({names[j]}) leave a {gap:.4g} m gap,"
-                f" under 2 dx = {2 * dx:.4g} m at H/dx = {cfg['resolution']['h_over_dx']:g}:"
-                f" water leaks through it; close it or use H/dx >= "
-                f"{math.ceil(200 * depth / gap) / 100:g}"
+                f"walls[{i}] ({walls[i].name}) and walls[{j}] ({walls[j].name}) leave a"
+                f" {gap:.4g} m gap, under 2 dx = {2 * dx:.4g} m at H/dx ="
+                f" {cfg['resolution']['h_over_dx']:g}: water leaks through it; close it or use"
+                f" H/dx >= {math.ceil(200 * depth / gap) / 100:g}"
             )
-
-
-def _tank_boxes(cfg: dict, dim: int) -> list:
-    return [(b, *_wall_box(w, dim)) for b, w in enumerate(cfg["walls"]) if w["type"] == "tank"]
 
 
 def _probe_points(cfg: dict, dim: int, depth: float) -> list:
@@ -516,14 +522,12 @@ def _probe_points(cfg: dict, dim: int, depth: float) -> list:
     return out
 
 
-def check_placement(cfg: dict, arrays: dict, lo, hi, dx: float) -> None:
+def check_placement(cfg: dict, arrays: dict, lo, hi, dx: float, walls: list) -> None:
     """Every probe inside the domain, the tank and no solid body; every region box and absorber
     overlapping the domain; every fluid particle inside a tank, when the case has one."""
     dim, depth = cfg["case"]["dim"], cfg["case"]["reference_depth"]
-    tanks = _tank_boxes(cfg, dim)
-    solids = [
-        (b, *_split(w["box"], dim)) for b, w in enumerate(cfg["walls"]) if w["type"] == "rectangle"
-    ]
+    tanks = [(b, w.lo, w.hi) for b, w in enumerate(walls) if w.kind == "tank"]
+    solids = [(b, w.lo, w.hi) for b, w in enumerate(walls) if w.kind == "rectangle"]
     for name, pts in _probe_points(cfg, dim, depth):
         if not np.all(_inside(pts, lo, hi)):
             raise ConfigError(
@@ -550,15 +554,12 @@ def check_placement(cfg: dict, arrays: dict, lo, hi, dx: float) -> None:
                 f"{np.round(lo, 4).tolist()} - {np.round(hi, 4).tolist()}"
             )
     fluid = arrays["pos"][arrays["kind"] == FLUID]
-    if tanks:
-        inside = np.zeros(len(fluid), bool)
-        for _, tlo, thi in tanks:
-            inside |= _inside(fluid, tlo, thi)
-        if not inside.all():
-            raise ConfigError(
-                f"fluid: {int((~inside).sum())} particles, e.g. at "
-                f"{np.round(fluid[~inside][0], 4).tolist()}, lie outside every tank"
-            )
+    outside = through_walls(fluid, walls, dx)  # (none is inside a body: those were not made)
+    if outside.any():
+        raise ConfigError(
+            f"fluid: {int(outside.sum())} particles, e.g. at "
+            f"{np.round(fluid[outside][0], 4).tolist()}, lie outside every tank"
+        )
 
 
 def build(cfg: dict) -> Case:
@@ -574,11 +575,11 @@ def build(cfg: dict) -> Case:
     g = np.asarray(phys["gravity"], float)
     g_abs = float(np.linalg.norm(g))
     check_resolution(cfg, dx, h)
-    check_gaps(cfg, dx)
     ghosts, bodies, walls, solids = _walls(cfg, dx, dim, paddle_signal(cfg, g_abs))
     arrays = _particle_arrays(cfg, dx, dim, phases, g_abs, ghosts, bodies, solids)
     lo, hi = _domain(cfg, arrays, h, walls, dim)
-    check_placement(cfg, arrays, lo, hi, dx)
+    check_gaps(cfg, walls, dx)
+    check_placement(cfg, arrays, lo, hi, dx, walls)
     nf = int(np.count_nonzero(arrays["kind"] == FLUID))
     c_max = max(phases[k].c0 for k in np.unique(arrays["phase"][:nf]))
     absorbers = [dict(r, alpha=region_alpha(r, dim, h, c_w)) for r in cfg["absorbers"]]
