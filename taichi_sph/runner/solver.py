@@ -19,7 +19,7 @@ from taichi_sph.scheme.free_surface import FreeSurface
 from taichi_sph.scheme.integrator import RK4, STAGE_TIME, time_step
 from taichi_sph.scheme.neighbours import CellGrid
 from taichi_sph.scheme.parameters import SchemeParams
-from taichi_sph.scheme.particles import ESCAPED, FLUID, PERSISTENT, Particles
+from taichi_sph.scheme.particles import ESCAPED, FLUID, PERSISTENT, WALL_GEOMETRY, Particles
 from taichi_sph.scheme.shifting import Shifting
 from taichi_sph.setup.case import Case
 
@@ -55,6 +55,10 @@ class Solver:
             lambda_surface=sch.lambda_surface,
             lambda_interior=sch.lambda_interior,
             lambda_splash=sch.lambda_splash,
+            wall_wet_fraction=sch.wall_wet_fraction,
+            isolated_fraction=sch.isolated_fraction,
+            eos_floor=sch.eos_floor,
+            shift_at_walls=sch.shift_at_walls,
         )
         self.grid = CellGrid(self.ps, case.domain_lo, case.domain_hi, 2.0 * case.h)  # support 2h
         self.boundary = GhostBoundary(self.ps, self.grid, case.motions, self.prm)
@@ -106,14 +110,17 @@ class Solver:
         self.evaluate(self.t, reorder=due)
 
     def finish_step(self) -> None:
-        t, dt = self.t, self.dt
+        t, dt = self.t, self.dt  # dt: provisional until the first stage's acceleration
         self.rk.begin()
         acc = 0.0
         for s in range(4):
             if s > 0:
                 self.evaluate(t + STAGE_TIME[s] * dt)
             self.scheme.right_hand_side(int(s == 3 and self.case.scheme.shifting))
-            acc = max(acc, float(self.scheme.acc_max[None]))
+            a_s = float(self.scheme.acc_max[None])
+            if s == 0:  # the body-force limit sees this state's acceleration too (numerics §7)
+                self.dt = dt = time_step(self.case.dt_limits, self.case.h, max(a_s, self.acc_max))
+            acc = max(acc, a_s)
             self.rk.stage(s, dt)
         if self.case.scheme.shifting:
             self.shifting.apply()
@@ -130,6 +137,9 @@ class Solver:
         return self.ps.snapshot(names)
 
     def load_state(self, arrays: dict, meta: dict) -> None:
+        for name in WALL_GEOMETRY:  # a checkpoint written before ghosts carried their faces
+            if name not in arrays:
+                arrays[name] = self.case.arrays[name][arrays["pid"]]
         self.ps.load(arrays)
         self.t, self.steps, self.acc_max = meta["t"], meta["steps"], meta["acc_max"]
         self.escaped = int(np.count_nonzero(arrays["kind"] == ESCAPED))

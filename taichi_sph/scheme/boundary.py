@@ -2,7 +2,9 @@
 
 Walls are layers of ghost particles. Each wall body moves rigidly with its prescribed
 displacement d(t); ghosts take the body's velocity (used in the continuity equation: free slip)
-and their pressure is extrapolated from the fluid with the body-acceleration correction.
+and their pressure is extrapolated from the fluid with the body-acceleration correction. A ghost
+reads only the fluid on its own face's side (wall_normal, setup.walls), and it holds tension only
+where that face is wetted (numerics §8).
 """
 
 import numpy as np
@@ -25,6 +27,9 @@ class GhostBoundary:
             sw=particles.real,
             sp=particles.real,
             srho=ti.types.vector(particles.dim, particles.real),
+            s_walls=particles.real,
+            n_w=ti.types.vector(particles.dim, particles.real),
+            any_side=ti.i32,
         )
         self._placed = False
 
@@ -54,23 +59,40 @@ class GhostBoundary:
 
     @ti.func
     def extrapolation_pair(self, f, r_fw, d2, acc: ti.template()):
-        """One fluid neighbour's share of the Shepard sums (numerics §8)."""
-        if self.ps.kind[f] == FLUID:
-            wgt = K.w(ti.sqrt(d2), self.prm.h[None], self.prm.a_d[None])
+        """One neighbour's share of the Shepard sums: fluid on the ghost's face side only, and
+        the walls' kernel weight on that side (s_walls, the wet test; numerics §8)."""
+        side = r_fw.dot(acc.n_w)
+        on_side = acc.any_side == 1 or side > 0.0
+        wgt = K.w(ti.sqrt(d2), self.prm.h[None], self.prm.a_d[None])
+        if self.ps.kind[f] == FLUID and on_side:
             acc.sw += wgt
             acc.sp += self.ps.p[f] * wgt
             acc.srho += self.ps.rho[f] * (-r_fw) * wgt  # r_wf = r_w - r_f
+        if self.ps.kind[f] == WALL:
+            if ti.abs(side) < 1e-6 * self.prm.dx[None]:
+                acc.s_walls += 0.5 * wgt  # the ghost's own layer: on the plane
+            elif side > 0.0:
+                acc.s_walls += wgt
 
     @ti.kernel
     def extrapolate_pressure(self):
-        """p_w = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf] / sum_f W_wf  (numerics §8),
-        bounded below by min(0, sum_f p_f W_wf / sum_f W_wf)."""
+        """p_w = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf] / sum_f W_wf over the fluid
+        on the face side (numerics §8). The face is wetted where the fluid fills at least
+        wall_wet_fraction of what the walls leave open of that half of the support,
+        sum_f W_wf >= wall_wet_fraction (S_half - sum_walls W_wj); elsewhere p_w >= 0."""
         h, g = self.prm.h[None], self.prm.gravity[None]
+        wet, s_half = self.prm.wall_wet_fraction[None], self.prm.half_support_sum[None]
         for w in range(self.ps.n[None]):
             if self.ps.kind[w] == WALL:
                 xw = self.ps.pos[w]
+                n_w = self.ps.wall_normal[w]
                 acc = self.ShepardSums(
-                    sw=0.0, sp=0.0, srho=ti.Vector.zero(self.ps.real, self.ps.dim)
+                    sw=0.0,
+                    sp=0.0,
+                    srho=ti.Vector.zero(self.ps.real, self.ps.dim),
+                    s_walls=0.5 * K.w(0.0, h, self.prm.a_d[None]),  # itself, on the plane
+                    n_w=n_w,
+                    any_side=ti.cast(n_w.norm_sqr() == 0.0, ti.i32),
                 )
                 # dry ghosts (no fluid in the surrounding cells: most of a 3D flume's side walls)
                 # skip the neighbour loop; they get p = 0 as the loop would give them
@@ -79,13 +101,17 @@ class GhostBoundary:
                 pw = 0.0
                 if acc.sw > 0.0:
                     pw = (acc.sp + (g - self.ps.body_acc[self.ps.body[w]]).dot(acc.srho)) / acc.sw
-                    # the body-force term alone never pulls a ghost into tension (ghosts above a
-                    # free surface would suck the fluid up the wall); fluid in tension still
-                    # gives tension on the wall (suction under a deck)
-                    pw = ti.max(pw, ti.min(0.0, acc.sp / acc.sw))
+                    # a face that is not wetted meets a free surface (a contact line): tension
+                    # there would suck water up the wall; a wetted face keeps it (suction)
+                    if acc.any_side == 0 and acc.sw < wet * (s_half - acc.s_walls):
+                        pw = ti.max(pw, 0.0)
                 self.ps.p[w] = pw
                 # the density water sees there (inverse EOS, numerics §8), once per stage rather
                 # than once per fluid neighbour
                 self.ps.rho[w] = eos.density(
-                    pw, self.ps.rho0[WATER], self.ps.B[WATER], self.ps.gamma[WATER]
+                    pw,
+                    self.ps.rho0[WATER],
+                    self.ps.B[WATER],
+                    self.ps.gamma[WATER],
+                    self.prm.eos_floor[None],
                 )

@@ -26,6 +26,7 @@ def pressure(rho, rho0, b, gamma):
 
 
 @ti.func
-def density(p, rho0, b, gamma):
-    """Inverse of eq. 4 (ghost density seen by a phase, numerics §8); clamped against p < -B."""
-    return rho0 * ti.pow(ti.max(1.0 + p / b, 1e-6), 1.0 / gamma)
+def density(p, rho0, b, gamma, floor):
+    """Inverse of eq. 4 (ghost density seen by a phase, numerics §8); rho/rho0 >= floor^(1/gamma)
+    (scheme.eos_floor on 1 + p/B: a tension beyond -B has no density)."""
+    return rho0 * ti.pow(ti.max(1.0 + p / b, floor), 1.0 / gamma)

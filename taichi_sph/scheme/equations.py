@@ -62,6 +62,7 @@ class DeltaPlusScheme:
         self.RightHandSideSums = ti.types.struct(
             phase=ti.i32,
             rho_i=real,
+            p_i=real,
             u_i=vec,
             grad_rho_i=vec,
             with_shift=ti.i32,
@@ -70,10 +71,21 @@ class DeltaPlusScheme:
             drho_diff=real,
             sum_pgw=vec,
             sum_gw=vec,
+            tension_pgw=vec,
+            wall_tension=vec,
+            wall_gw=vec,
+            in_wall=ti.i32,
+            isolated=ti.i32,
             visc=vec,
             shift_sum=vec,
             wall_dir=vec,
         )
+
+    @ti.func
+    def behind(self, j, r_ji):
+        """Fluid i lies behind ghost j's plane, (r_i - r_j).n_j < 0: the far face of a thin
+        body, or fluid that got into the wall (numerics §8)."""
+        return r_ji.dot(self.ps.wall_normal[j]) > 0.0  # r_ji = r_j - r_i
 
     @ti.func
     def neighbour_density_volume(self, j, phase_i):
@@ -87,7 +99,11 @@ class DeltaPlusScheme:
             v_j = self.ps.mass[j] / rho_j
         elif phase_i != WATER:
             rho_j = eos.density(
-                self.ps.p[j], self.ps.rho0[phase_i], self.ps.B[phase_i], self.ps.gamma[phase_i]
+                self.ps.p[j],
+                self.ps.rho0[phase_i],
+                self.ps.B[phase_i],
+                self.ps.gamma[phase_i],
+                self.prm.eos_floor[None],
             )
         return rho_j, v_j
 
@@ -107,6 +123,8 @@ class DeltaPlusScheme:
         kind = self.ps.pair_kind(acc.phase, j)
         if kind != OTHER_PHASE:
             rho_j, v_j = self.neighbour_density_volume(j, acc.phase)
+            if kind == GHOST and self.behind(j, r_ji):
+                rho_j = acc.rho_i  # the ghost mirrors the particle (numerics §8)
             gw = K.grad_factor(ti.sqrt(d2), self.prm.h[None], self.prm.a_d[None]) * r_ji * v_j
             acc.m += r_ji.outer_product(gw)
             acc.sum_gw += gw
@@ -155,12 +173,23 @@ class DeltaPlusScheme:
         d = ti.sqrt(d2)
         gw = K.grad_factor(d, h, a_d) * r_ji
         u_ji = self.ps.vel[j] - acc.u_i
+        p_j = self.ps.p[j]
         if kind == GHOST:
             acc.wall_dir += gw * v_j
+            if self.behind(j, r_ji):
+                # the ghost's state is for the other side: it mirrors i (numerics §8)
+                p_j, rho_j = acc.p_i, acc.rho_i
+                if d < 1.5 * self.prm.dx[None]:  # a near ghost, not a thin body's far face
+                    acc.in_wall = 1
         acc.drho_cont += continuity(acc.rho_i, u_ji, gw, v_j)
-        acc.sum_pgw += self.ps.p[j] * gw * v_j
+        acc.sum_pgw += p_j * gw * v_j
+        acc.tension_pgw += ti.min(p_j, 0.0) * gw * v_j
         acc.sum_gw += gw * v_j
-        if kind != OTHER_PHASE:
+        if kind == GHOST:
+            acc.wall_tension += ti.min(p_j, 0.0) * gw * v_j
+            acc.wall_gw += gw * v_j
+
+        if kind != OTHER_PHASE and d2 > 0.0:  # (coincident particles: no 1/r^2 terms)
             grad_rho_j = acc.grad_rho_i  # ghosts take <grad rho>_i (numerics §8)
             if kind == SAME_PHASE:
                 grad_rho_j = self.ps.grad_rho[j]
@@ -187,6 +216,7 @@ class DeltaPlusScheme:
                 acc = self.RightHandSideSums(
                     phase=ph,
                     rho_i=rho_i,
+                    p_i=p_i,
                     u_i=self.ps.vel[i],
                     grad_rho_i=self.ps.grad_rho[i],
                     with_shift=with_shift,
@@ -195,6 +225,11 @@ class DeltaPlusScheme:
                     drho_diff=0.0,
                     sum_pgw=zero,
                     sum_gw=zero,
+                    tension_pgw=zero,
+                    wall_tension=zero,
+                    wall_gw=zero,
+                    in_wall=0,
+                    isolated=ti.cast(self.ps.n_fluid_nb[i] < self.prm.isolated_count[None], ti.i32),
                     visc=zero,
                     shift_sum=zero,
                     wall_dir=zero,
@@ -203,6 +238,12 @@ class DeltaPlusScheme:
                 alpha_i, delta_i = self.damping.coefficients(xi, alpha, delta)  # numerics §6
                 use_difference = tic == 1 and p_i < 0.0 and acc.in_sf == 0
                 grad_p = tic_pressure_gradient(p_i, acc.sum_pgw, acc.sum_gw, use_difference)
+                # max(p, 0) pairs (numerics §8): nothing pulls a stray particle, and no wall
+                # pulls water at the free surface or water that got into it
+                if acc.isolated == 1:
+                    grad_p -= acc.tension_pgw + ti.min(p_i, 0.0) * acc.sum_gw
+                elif acc.in_sf == 1 or acc.in_wall == 1:
+                    grad_p -= acc.wall_tension + ti.min(p_i, 0.0) * acc.wall_gw
                 accel = g - grad_p / rho_i + alpha_i * h * c0 * rho0 / rho_i * acc.visc
                 self.ps.drho[i] = acc.drho_cont + delta_i * h * c0 * acc.drho_diff
                 self.ps.dvel[i] = accel

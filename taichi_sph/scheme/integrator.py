@@ -15,8 +15,9 @@ STAGE_TIME = (0.0, 0.5, 0.5, 1.0)  # stage time offsets in units of dt
 
 def time_step(limits: dict, h: float, acc_max: float) -> float:
     """dt = the smallest of the case's fixed limits (CFL h / c, eq. 10, and the viscous
-    0.125 h^2/nu; Case.dt_limits) and the body-force limit 0.25 sqrt(h/|a|_max) of the last
-    step's largest acceleration (numerics §7)."""
+    0.125 h^2/nu; Case.dt_limits) and the body-force limit 0.25 sqrt(h/|a|_max), |a|_max the
+    larger of the last step's largest acceleration and that of the state being advanced (its
+    first stage; numerics §7, Solver.finish_step)."""
     dt = min(limits.values())
     if acc_max > 0.0 and math.isfinite(acc_max):
         dt = min(dt, 0.25 * math.sqrt(h / acc_max))

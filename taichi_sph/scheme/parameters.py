@@ -1,6 +1,8 @@
 """Scheme constants as 0-d Taichi fields: kernels read them at run time, so changing a value
 (a case, a switch, a resolution) never forces a recompile."""
 
+import math
+
 import taichi as ti
 
 from taichi_sph.scheme import kernel as K
@@ -17,6 +19,10 @@ class SchemeParams:
         self.shift_prefactor, self.shift_R, self.shift_cap = f(), f(), f()
         self.shift_n = f(ti.i32)
         self.lambda_surface, self.lambda_interior, self.lambda_splash = f(), f(), f()
+        self.wall_wet_fraction, self.half_support_sum = f(), f()
+        self.isolated_count = f(ti.i32)
+        self.eos_floor = f()
+        self.shift_away = f(ti.i32)
 
     def set(
         self,
@@ -35,6 +41,10 @@ class SchemeParams:
         lambda_surface,
         lambda_interior,
         lambda_splash,
+        wall_wet_fraction=0.5,
+        isolated_fraction=0.25,
+        eos_floor=1e-6,
+        shift_at_walls="tangential",
     ) -> None:
         self.dx[None], self.h[None] = dx, h
         self.a_d[None] = K.normalisation(dim, h)
@@ -46,3 +56,8 @@ class SchemeParams:
         self.lambda_surface[None] = lambda_surface
         self.lambda_interior[None] = lambda_interior
         self.lambda_splash[None] = lambda_splash
+        self.wall_wet_fraction[None] = wall_wet_fraction
+        self.half_support_sum[None] = K.half_support_sum(dim, dx, h)
+        self.eos_floor[None] = eos_floor
+        self.shift_away[None] = int(shift_at_walls == "away")
+        self.isolated_count[None] = int(math.ceil(isolated_fraction * K.support_count(dim, dx, h)))

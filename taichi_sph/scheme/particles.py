@@ -30,7 +30,21 @@ def bucket(n: int, minimum: int = 1024) -> int:
 
 
 # Fields that describe a particle and survive a step; reordering and checkpoints move these.
-PERSISTENT = ("pos", "vel", "rho", "mass", "kind", "phase", "body", "pos_init", "pid")
+PERSISTENT = (
+    "pos",
+    "vel",
+    "rho",
+    "mass",
+    "kind",
+    "phase",
+    "body",
+    "pos_init",
+    "pid",
+    "wall_normal",
+)
+# a ghost's face (setup.walls); a store loaded without it extrapolates from every side and
+# never treats a ghost as dry
+WALL_GEOMETRY = ("wall_normal",)
 
 
 @ti.data_oriented
@@ -55,6 +69,7 @@ class Particles:
         self.body = ti.field(ti.i32, cap)  # wall body index, -1 for fluid
         self.pos_init = vec64.field(shape=cap)  # ghost reference position (body at rest)
         self.pid = ti.field(ti.i32, cap)  # original index, stable across reordering
+        self.wall_normal = vec.field(shape=cap)  # ghost: unit vector toward its face's fluid side
         # derived each stage
         self.p = ti.field(real, cap)
         self.L = mat.field(shape=cap)  # renormalisation matrix (numerics §2)
@@ -103,6 +118,8 @@ class Particles:
             raise ValueError(f"{n} particles exceed the capacity {self.capacity}")
         self.n[None] = n
         for name in PERSISTENT:
+            if name in WALL_GEOMETRY and name not in arrays:
+                continue
             f = getattr(self, name)
             full = f.to_numpy()
             full[:n] = arrays[name]

@@ -19,6 +19,7 @@ from taichi_sph.flume.damping import kinematic_viscosity, region_alpha
 from taichi_sph.scheme import eos
 from taichi_sph.scheme.particles import FLUID, WALL, WATER
 from taichi_sph.setup.config import ConfigError
+from taichi_sph.setup.walls import build_ghosts, lattice, split_box
 
 PHASES = ("water", "air")
 
@@ -53,6 +54,10 @@ class Scheme:
     lambda_surface: float
     lambda_interior: float
     lambda_splash: float
+    wall_wet_fraction: float
+    isolated_fraction: float
+    eos_floor: float
+    shift_at_walls: str
 
 
 @dataclass
@@ -84,7 +89,7 @@ class Case:
     gravity: np.ndarray  # [m/s^2]
     u_ref: float  # [m/s]
     c_max: float  # largest sound speed of the phases present [m/s]
-    mach: float  # u_ref / c_max, of the shifting prefactor
+    mach: float  # u_ref / c_w, of the shifting prefactor (numerics §5)
     viscosity: float  # nu of the scheme's alpha in water [m^2/s] (numerics §2)
     scheme: Scheme
     absorbers: list  # damping regions, alpha resolved from nu (numerics §6)
@@ -98,13 +103,17 @@ class Case:
     domain_lo: np.ndarray
     domain_hi: np.ndarray
     counts: dict = field(default_factory=dict)
+    c_interface: float | None = None  # c_{g-w} when water and air are both present [m/s]
 
     @property
     def dt_limits(self) -> dict:
-        """Time-step limits that do not change during a run [s] (numerics §7): acoustic
-        CFL h / c_max and viscous 0.125 h^2 / nu_max."""
+        """Time-step limits that do not change during a run [s] (numerics §7, paper eq. 10):
+        acoustic CFL h / c_max, with both phases also CFL h / c_{g-w}, and viscous
+        0.125 h^2 / nu_max."""
         nu_max = kinematic_viscosity(self.alpha_max, self.h, self.c_max, self.dim)
         out = {"acoustic": self.scheme.cfl * self.h / self.c_max}
+        if self.c_interface is not None:
+            out["interface"] = self.scheme.cfl * self.h / self.c_interface
         if nu_max > 0.0:
             out["viscous"] = 0.125 * self.h * self.h / nu_max
         return out
@@ -118,74 +127,6 @@ class Case:
         return [w.motion for w in self.walls]
 
 
-def lattice(lo, hi, dx: float) -> np.ndarray:
-    """Cell centres of the dx lattice filling the box [lo, hi)."""
-    axes = [
-        lo[a] + dx * (np.arange(max(1, int(round((hi[a] - lo[a]) / dx)))) + 0.5)
-        for a in range(len(lo))
-    ]
-    return np.stack([g.ravel() for g in np.meshgrid(*axes, indexing="ij")], axis=1)
-
-
-def _split(box, dim):
-    return np.asarray(box[:dim], float), np.asarray(box[dim:], float)
-
-
-def tank_ghosts(box, layers: int, lid: bool, dx: float, dim: int) -> np.ndarray:
-    """Ghost layers around the inner box: sides and bottom (and the top when lid)."""
-    lo, hi = _split(box, dim)
-    pad = layers * dx
-    outer_hi = hi + pad
-    if not lid:
-        outer_hi[dim - 1] = hi[dim - 1]
-    pts = lattice(lo - pad, outer_hi, dx)
-    inside = np.all((pts > lo) & (pts < hi), axis=1)
-    return pts[~inside]
-
-
-def rectangle_ghosts(box, layers: int, dx: float, dim: int) -> np.ndarray:
-    """A solid body: the lattice points of the box within `layers` of its faces."""
-    lo, hi = _split(box, dim)
-    pts = lattice(lo, hi, dx)
-    depth = np.minimum(pts - lo, hi - pts).min(axis=1)
-    return pts[depth < layers * dx]
-
-
-def polyline_ghosts(points, side: str, layers: int, dx: float) -> np.ndarray:
-    """Layers offset from a 2D polyline on one side; convex corners filled by arcs."""
-    pts = np.asarray(points, float)
-    sign = -1.0 if side == "right" else 1.0
-    out = []
-    normals = []
-    for a, b in zip(pts[:-1], pts[1:]):
-        t = b - a
-        length = np.linalg.norm(t)
-        t /= length
-        nrm = sign * np.array([-t[1], t[0]])
-        normals.append(nrm)
-        m = max(1, int(round(length / dx)))
-        s = (np.arange(m) + 0.5) / m * length
-        for k in range(layers):
-            out.append(a + np.outer(s, t) + (k + 0.5) * dx * nrm)
-    for v, n0, n1 in zip(pts[1:-1], normals[:-1], normals[1:]):
-        a0, a1 = math.atan2(n0[1], n0[0]), math.atan2(n1[1], n1[0])
-        turn = (a1 - a0 + math.pi) % (2 * math.pi) - math.pi
-        for k in range(layers):
-            rad = (k + 0.5) * dx
-            m = int(abs(turn) * rad / dx)
-            for q in range(1, m + 1):
-                ang = a0 + turn * q / (m + 1)
-                out.append((v + rad * np.array([math.cos(ang), math.sin(ang)]))[None, :])
-    allp = np.concatenate(out)
-    # drop points that crowd one another at concave corners
-    keep = np.ones(len(allp), bool)
-    tree = cKDTree(allp)
-    for i, j in sorted(tree.query_pairs(0.5 * dx)):
-        if keep[i] and keep[j]:
-            keep[j] = False
-    return allp[keep]
-
-
 def _initial_pressure(block, pts, rho0, g_abs, dim, dx):
     kind = block["pressure"]
     if kind == "zero":
@@ -193,7 +134,7 @@ def _initial_pressure(block, pts, rho0, g_abs, dim, dx):
     if kind == "hydrostatic":
         top = block["box"][2 * dim - 1] if block["surface"] is None else block["surface"]
         return rho0 * g_abs * np.maximum(top - pts[:, dim - 1], 0.0)
-    lo, hi = _split(block["box"], dim)  # rotating_square
+    lo, hi = split_box(block["box"], dim)  # rotating_square
     side = hi[0] - lo[0]
     omega = block["angular_velocity"]
     return rotating_square_pressure(pts[:, 0] - lo[0], pts[:, 1] - lo[1], side, omega, rho0)
@@ -209,6 +150,12 @@ def rotating_square_pressure(xs, ys, side, omega, rho, terms: int = 60):
             k2 = (m * math.pi / side) ** 2 + (n * math.pi / side) ** 2
             p += -32.0 * omega**2 / (m * n * math.pi**2 * k2) * sx * np.sin(n * math.pi * ys / side)
     return rho * p
+
+
+def interface_sound_speed(phases: list) -> float:
+    """c_{g-w} = c_w sqrt(gamma_g rho0_w / (gamma_w rho0_g)) (paper eq. 10)."""
+    w, g = phases[WATER], phases[1]
+    return w.c0 * math.sqrt(g.gamma * w.rho0 / (w.gamma * g.rho0))
 
 
 def sound_speed(cfg: dict) -> tuple[float, float]:
@@ -263,22 +210,11 @@ def paddle_signal(cfg: dict, g_abs: float, source: str | None = None):
     return sig
 
 
-def _walls(cfg: dict, dx: float, dim: int, signal):
-    """Ghost points and body index of every wall, the walls, and the solid boxes (no fluid
-    inside) (numerics §8)."""
-    ghost_pts, ghost_body, walls, solids = [], [], [], []
-    for b, w in enumerate(cfg["walls"]):
-        if w["type"] == "tank":
-            pts = tank_ghosts(w["box"], w["layers"], w["lid"], dx, dim)
-        elif w["type"] == "rectangle":
-            pts = rectangle_ghosts(w["box"], w["layers"], dx, dim)
-            solids.append(_split(w["box"], dim))
-        else:
-            if dim != 2:
-                raise ConfigError(f"walls[{b}].type = 'polyline': only available in 2D")
-            pts = polyline_ghosts(w["points"], w["side"], w["layers"], dx)
-        ghost_pts.append(pts)
-        ghost_body.append(np.full(len(pts), b))
+def _walls(cfg: dict, dx: float, h: float, dim: int, signal):
+    """The walls, and the ghosts of every wall with their body and face normal (setup.walls,
+    numerics §8)."""
+    walls = []
+    for w in cfg["walls"]:
         box = _wall_box(w, dim)
         walls.append(
             Wall(
@@ -290,9 +226,11 @@ def _walls(cfg: dict, dx: float, dim: int, signal):
                 *box,
             )
         )
-    ghosts = np.concatenate(ghost_pts) if ghost_pts else np.zeros((0, dim))
-    bodies = np.concatenate(ghost_body) if ghost_body else np.zeros(0, int)
-    return ghosts, bodies, walls, solids
+    if any(w["type"] == "polyline" for w in cfg["walls"]) and dim != 2:
+        b = next(k for k, w in enumerate(cfg["walls"]) if w["type"] == "polyline")
+        raise ConfigError(f"walls[{b}].type = 'polyline': only available in 2D")
+    ghosts = build_ghosts(cfg, dx, dim, [w.motion.is_fixed for w in walls])
+    return ghosts, walls
 
 
 def _fluid_block(
@@ -308,13 +246,13 @@ def _fluid_block(
     """Positions, velocities, densities and phase of one fluid block's particles."""
     if blk["pressure"] == "rotating_square" and dim != 2:
         raise ConfigError(f"fluid[{f}].pressure = 'rotating_square': only available in 2D")
-    lo, hi = _split(blk["box"], dim)
+    lo, hi = split_box(blk["box"], dim)
     pts = lattice(lo, hi, dx)
     for slo, shi in solids:  # no fluid inside solid bodies
         pts = pts[~np.all((pts > slo) & (pts < shi), axis=1)]
-    if len(ghosts):  # nor on top of any ghost
+    if len(ghosts):  # nor on top of any ghost (dx/2 from one counts: a body off the lattice)
         dist, _ = cKDTree(ghosts).query(pts)
-        pts = pts[dist > 0.5 * dx]
+        pts = pts[dist > 0.5 * dx * (1.0 + 1e-6)]
     k = PHASES.index(blk["phase"])
     ph = phases[k]
     p0 = _initial_pressure(blk, pts, ph.rho0, g_abs, dim, dx)
@@ -328,8 +266,9 @@ def _fluid_block(
     return pts, vel, rho, np.full(len(pts), k)
 
 
-def _particle_arrays(cfg, dx, dim, phases, g_abs, ghosts, bodies, solids) -> dict:
+def _particle_arrays(cfg, dx, dim, phases, g_abs, walls) -> dict:
     """Host arrays of every particle, fluid first, then ghosts (the persistent fields)."""
+    ghosts, bodies, normals, solids = walls
     blocks = [
         _fluid_block(f, blk, dx, dim, phases, g_abs, ghosts, solids)
         for f, blk in enumerate(cfg["fluid"])
@@ -347,6 +286,7 @@ def _particle_arrays(cfg, dx, dim, phases, g_abs, ghosts, bodies, solids) -> dic
         "kind": np.concatenate([np.full(nf, FLUID), np.full(ng, WALL)]).astype(np.int32),
         "phase": np.concatenate([fphase, np.zeros(ng, int)]).astype(np.int32),
         "body": np.concatenate([np.full(nf, -1), bodies]).astype(np.int32),
+        "wall_normal": np.concatenate([np.zeros((nf, dim)), normals]),
     }
     arrays["pos_init"] = arrays["pos"].copy()
     arrays["pid"] = np.arange(nf + ng, dtype=np.int32)
@@ -357,7 +297,7 @@ def _domain(cfg: dict, arrays: dict, h: float, walls: list, dim: int):
     """The box particles must stay in: runtime.domain, or the particles' bounding box widened
     for splashes and the stroke of moving walls."""
     if cfg["runtime"]["domain"] is not None:
-        lo, hi = _split(cfg["runtime"]["domain"], dim)
+        lo, hi = split_box(cfg["runtime"]["domain"], dim)
         outside = ~np.all((arrays["pos"] > lo) & (arrays["pos"] < hi), axis=1)
         if outside.any():
             raise ConfigError(
@@ -396,6 +336,10 @@ def _scheme(cfg: dict, h: float, dx: float, mach: float) -> Scheme:
         lambda_surface=s["lambda_surface"],
         lambda_interior=s["lambda_interior"],
         lambda_splash=s["lambda_splash"],
+        wall_wet_fraction=s["wall_wet_fraction"],
+        isolated_fraction=s["isolated_fraction"],
+        eos_floor=s["eos_floor"],
+        shift_at_walls=s["shift_at_walls"],
     )
 
 
@@ -428,7 +372,7 @@ def check_resolution(cfg: dict, dx: float, h: float) -> None:
             )
         if w["type"] != "rectangle":
             continue
-        lo, hi = _split(w["box"], dim)
+        lo, hi = split_box(w["box"], dim)
         thin = float(np.min(hi - lo))
         if thin < support - 1e-9:
             need = cfg["resolution"]["smoothing_ratio"] * 2.0 * depth / thin
@@ -452,7 +396,7 @@ def _wall_box(w: dict, dim: int):
     """A wall's box (lo, hi); an open tank's box has no top (spray above it is no leak)."""
     if w["type"] == "polyline":
         return None, None
-    lo, hi = _split(w["box"], dim)
+    lo, hi = split_box(w["box"], dim)
     if w["type"] == "tank" and not w["lid"]:
         hi = hi.copy()
         hi[dim - 1] = np.inf
@@ -460,12 +404,12 @@ def _wall_box(w: dict, dim: int):
 
 
 def through_walls(points: np.ndarray, walls: list, dx: float, t: float = 0.0) -> np.ndarray:
-    """Mask of fluid positions that no water may have: outside every tank (when there is one)
-    or deeper than dx/2 inside a solid body at time t."""
+    """Mask of fluid positions that no water may have: deeper than dx/2 in a wall, outside
+    every tank (when there is one) or inside a solid body at time t."""
     bad = np.zeros(len(points), bool)
     tanks = [w for w in walls if w.kind == "tank"]
     if tanks:
-        bad = ~np.any([_inside(points, w.lo, w.hi) for w in tanks], axis=0)
+        bad = ~np.any([_inside(points, w.lo, w.hi, -0.5 * dx) for w in tanks], axis=0)
     for w in walls:
         if w.kind == "rectangle":
             d = np.asarray(w.motion.state(t)[0])[: points.shape[1]]
@@ -547,7 +491,7 @@ def check_placement(cfg: dict, arrays: dict, lo, hi, dx: float, walls: list) -> 
     ]
     boxes += [(f"absorbers[{i}]", r["box"]) for i, r in enumerate(cfg["absorbers"])]
     for name, box in boxes:
-        blo, bhi = _split(box, dim)
+        blo, bhi = split_box(box, dim)
         if np.any(bhi <= lo) or np.any(blo >= hi):
             raise ConfigError(
                 f"{name}: box {box} lies outside the domain "
@@ -575,15 +519,16 @@ def build(cfg: dict) -> Case:
     g = np.asarray(phys["gravity"], float)
     g_abs = float(np.linalg.norm(g))
     check_resolution(cfg, dx, h)
-    ghosts, bodies, walls, solids = _walls(cfg, dx, dim, paddle_signal(cfg, g_abs))
-    arrays = _particle_arrays(cfg, dx, dim, phases, g_abs, ghosts, bodies, solids)
+    ghosts, walls = _walls(cfg, dx, h, dim, paddle_signal(cfg, g_abs))
+    arrays = _particle_arrays(cfg, dx, dim, phases, g_abs, ghosts)
     lo, hi = _domain(cfg, arrays, h, walls, dim)
     check_gaps(cfg, walls, dx)
     check_placement(cfg, arrays, lo, hi, dx, walls)
     nf = int(np.count_nonzero(arrays["kind"] == FLUID))
-    c_max = max(phases[k].c0 for k in np.unique(arrays["phase"][:nf]))
+    present = np.unique(arrays["phase"][:nf])
+    c_max = max(phases[k].c0 for k in present)
     absorbers = [dict(r, alpha=region_alpha(r, dim, h, c_w)) for r in cfg["absorbers"]]
-    scheme = _scheme(cfg, h, dx, u_ref / c_max)
+    scheme = _scheme(cfg, h, dx, u_ref / c_w)  # Ma = U_max / c_w (numerics §5), air or not
     pr = cfg["probes"]
     return Case(
         name=cfg["case"]["name"],
@@ -597,7 +542,8 @@ def build(cfg: dict) -> Case:
         gravity=g,
         u_ref=u_ref,
         c_max=c_max,
-        mach=u_ref / c_max,
+        mach=u_ref / c_w,
+        c_interface=interface_sound_speed(phases) if len(present) > 1 else None,
         viscosity=kinematic_viscosity(scheme.alpha, h, c_w, dim),
         scheme=scheme,
         absorbers=absorbers,
@@ -610,5 +556,5 @@ def build(cfg: dict) -> Case:
         runtime=dict(cfg["runtime"]),
         domain_lo=lo,
         domain_hi=hi,
-        counts={"fluid": nf, "ghost": len(ghosts), "total": len(arrays["pos"])},
+        counts={"fluid": nf, "ghost": len(ghosts[0]), "total": len(arrays["pos"])},
     )

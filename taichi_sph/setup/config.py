@@ -280,10 +280,24 @@ SCHEMA = Section({
         "shift_R": Key(0.2, "-", "shifting R", min=0.0),
         "shift_n": Key(4, "-", "shifting exponent n", "int", min=1, max=8),
         "shift_cap": Key(0.05, "dx", "largest shift per step, as a fraction of dx", min=0.0),
+        "shift_at_walls": Key("tangential", "-", "next to a wall: tangential = the wall-normal"
+                              " part of a shift is removed; away = only its part into the wall"
+                              " (numerics §5)", "str", choices=("tangential", "away")),
         "lambda_surface": Key(0.2, "-", "lambda <= this: free surface (numerics §4)", min=0.0, max=1.0),
         "lambda_interior": Key(0.75, "-", "lambda > this: interior", min=0.0, max=1.5),
         "lambda_splash": Key(0.4, "-", "lambda < this: splash particle, not shifted", min=0.0,
                              max=1.0),
+        "wall_wet_fraction": Key(0.5, "-", "a ghost whose fluid fills less than this fraction of"
+                                 " the half of its support that the walls leave open stands at a"
+                                 " free surface: its pressure is not negative (numerics §8)",
+                                 min=0.0, max=1.0),
+        "isolated_fraction": Key(0.25, "-", "a particle with fewer fluid neighbours than this"
+                                 " fraction of a full support's is isolated (a stray droplet):"
+                                 " walls push it and never pull it (numerics §8)", min=0.0,
+                                 max=1.0),
+        "eos_floor": Key(1e-6, "-", "inverse EOS (a ghost's density from its pressure): the"
+                         " smallest 1 + p/B it takes, so a tension beyond -B still has a"
+                         " density (numerics §2)", min=0.0, max=1.0, open_min=True),
     }),
     "fluid": ListOf(FLUID, "fluid blocks"),
     "walls": ListOf(WALL, "wall bodies"),
@@ -309,6 +323,10 @@ SCHEMA = Section({
                           " (voids under a deck) -> probes/regions.csv"),
         "still_water_level": Key(None, "m", "level the gauges measure elevation from (default"
                                  " case.reference_depth)", nullable=True),
+        "wet_fraction": Key(0.3, "-", "a pressure or velocity probe point is wet where its kernel"
+                            " sum reaches this fraction of a wetted face's (1/2); dry points read"
+                            " 0 Pa (velocity: NaN); probes/wet.csv: each sensor's wet fraction",
+                            min=0.0, max=2.0),
         "void_radius": Key(0.0, "m", "diagnostics: free-surface particles closer than this to the"
                            " fluid centroid are counted as interior voids (0 = off)", min=0.0),
     }),
