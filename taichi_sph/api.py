@@ -50,7 +50,7 @@ def run(
     if rc != 0:
         raise RunError(f"{case_path}: the run stopped with exit code {rc} (see the message above)")
     if out is None:
-        from taichi_sph.config import load_case
+        from taichi_sph.setup.config import load_case
 
         cfg = load_case(case_path)
         out = cfg["output"]["dir"] or f"runs/{cfg['case']['name']}"

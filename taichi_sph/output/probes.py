@@ -6,7 +6,8 @@ the list a run samples; a new family is a class here, a builder line there and i
 
 - pressure probes: Shepard interpolation of the fluid pressure, sum p_j W V_j / sum W V_j, at a
   point or averaged over the sample points of a sensor face (a segment), like a real transducer;
-  a point with too little fluid in its support (sum W V < DRY_LIMIT) reads 0 (dry sensor);
+  a point is wet where sum W V reaches `probes.wet_fraction` of a wetted face's sum (1/2), a
+  dry point reads 0, and probes/wet.csv gives each sensor's wet fraction of its points;
 - velocity probes: Shepard interpolation of the water velocity at points (NaN where dry);
 - wave gauges: free-surface elevation above still water (see WaveGauges);
 - body forces: F_x, F_y per unit width on wall bodies marked `force: true` (see BodyForces);
@@ -24,10 +25,18 @@ import taichi as ti
 
 from taichi_sph.scheme import kernel as K
 from taichi_sph.scheme.neighbours import CellGrid
-from taichi_sph.scheme.particles import ESCAPED, FLUID, MAX_BODIES, WATER, Particles
+from taichi_sph.scheme.particles import (
+    ESCAPED,
+    FLUID,
+    MAX_BODIES,
+    SAME_PHASE,
+    WALL,
+    WATER,
+    Particles,
+)
 from taichi_sph.setup.case import sample_points, through_walls
 
-DRY_LIMIT = 0.1
+WETTED_FACE_SUM = 0.5  # sum_j W V_j at a point on a flat, fully wetted face
 
 
 class ProbeFamily:
@@ -116,22 +125,42 @@ class PointSampler:
 
 
 class PressureProbes(ProbeFamily):
-    """Pressure at points or averaged over sensor faces [Pa]; a dry point reads 0."""
+    """Pressure at points or averaged over sensor faces [Pa]. A point is wet where its kernel
+    sum S = sum W V_j reaches wet_fraction of a wetted face's (1/2); a dry point reads 0 (the
+    air's gauge pressure), so a few stray particles do not become a sensor's reading."""
 
     name = "pressure"
 
-    def __init__(self, probes: list[dict]):
+    def __init__(self, probes: list[dict], wet_fraction: float):
         self.columns = [p["name"] for p in probes]
         self.units = ["Pa"] * len(self.columns)
         pts = [sample_points(p) for p in probes]
         self.points = np.concatenate(pts) if pts else np.zeros((0, 2))
         self.owner = np.concatenate([np.full(len(q), k) for k, q in enumerate(pts)]) if pts else []
         self.water_only = np.zeros(len(self.points), np.int32)
+        self.wet_sum = wet_fraction * WETTED_FACE_SUM
+
+    def _mean(self, v: np.ndarray) -> list[float]:
+        return list(np.bincount(self.owner, weights=v) / np.bincount(self.owner))
 
     def values(self, sums: np.ndarray) -> list[float]:
         s = sums[:, 0]
-        p = np.where(s >= DRY_LIMIT, sums[:, 1] / np.maximum(s, 1e-300), 0.0)
-        return list(np.bincount(self.owner, weights=p) / np.bincount(self.owner))
+        p = np.where(s >= self.wet_sum, sums[:, 1] / np.maximum(s, 1e-300), 0.0)
+        return self._mean(p)
+
+
+class WetFraction(PressureProbes):
+    """Per pressure sensor, the fraction of its sample points that are wet [-] (1 for a
+    wetted point probe or face, 0 dry): how much of a reading is water."""
+
+    name = "wet"
+
+    def __init__(self, probes: list[dict], wet_fraction: float):
+        super().__init__(probes, wet_fraction)
+        self.units = ["-"] * len(self.columns)
+
+    def values(self, sums: np.ndarray) -> list[float]:
+        return self._mean((sums[:, 0] >= self.wet_sum).astype(float))
 
 
 class VelocityProbes(ProbeFamily):
@@ -139,15 +168,16 @@ class VelocityProbes(ProbeFamily):
 
     name = "velocity"
 
-    def __init__(self, probes: list[dict], dim: int):
+    def __init__(self, probes: list[dict], dim: int, wet_fraction: float):
         self.columns = [f"{p['name']}_{c}" for p in probes for c in "uvw"[:dim]]
         self.units = ["m/s"] * len(self.columns)
         self.points = np.asarray([p["position"] for p in probes], float).reshape(-1, dim)
         self.water_only = np.ones(len(self.points), np.int32)
+        self.wet_sum = wet_fraction * WETTED_FACE_SUM
 
     def values(self, sums: np.ndarray) -> list[float]:
         s = sums[:, :1]
-        u = np.where(s >= DRY_LIMIT, sums[:, 2:] / np.maximum(s, 1e-300), np.nan)
+        u = np.where(s >= self.wet_sum, sums[:, 2:] / np.maximum(s, 1e-300), np.nan)
         return list(u.ravel())
 
 
@@ -217,9 +247,11 @@ class _PointSlice(ProbeFamily):
 def point_families(particles, grid, params, case) -> list:
     """Pressure probes, velocity probes and wave gauges, sampled with one PointSampler call."""
     pr, dim = case.probes, case.dim
+    wet = pr["wet_fraction"]
     fams = [
-        PressureProbes(pr["pressure"]),
-        VelocityProbes(pr["velocity"], dim),
+        PressureProbes(pr["pressure"], wet),
+        WetFraction(pr["pressure"], wet),
+        VelocityProbes(pr["velocity"], dim, wet),
         WaveGauges(
             pr["gauges"], case.dx, case.still_water_level, case.reference_depth, dim, case.mid_span
         ),
@@ -243,10 +275,17 @@ def point_families(particles, grid, params, case) -> list:
 
 @ti.data_oriented
 class BodyForces(ProbeFamily):
-    """Force per unit width on each wall body: the pressure momentum the fluid exchanges with the
-    body's ghosts, F_b = sum_{i fluid} sum_{j in b} V_i V_j (p_i + p_j) grad_i W_ij, i.e. minus
-    the symmetric (momentum-conserving) pair force the ghosts put on the fluid. In the continuum
-    limit this is the integral of the wall pressure, int p n dS (free slip: no shear)."""
+    """Force per unit width on each wall body, two ways (numerics §10):
+    - F (`<body>_Fx`, ...): the pressure load, the pair sum the fluid and the body's ghosts
+      exchange in the symmetric form, F_b = sum_{i fluid} sum_{j in b} V_i V_j (p_i + p_j) grad_i
+      W_ij. In the continuum limit this is the integral of the wall pressure, int p n dS (free
+      slip: no shear). This is the deck's load.
+    - R (`<body>_Rx`, ...): minus the force the body's ghosts put on the fluid in the momentum
+      equation. It differs from F only where TIC's difference form acts: for fluid in tension
+      away from the free surface the fluid feels (p_j - p_i), not (p_i + p_j).
+    Both use the scheme's wall rule: the pairs of a particle in S_F (on the free surface or
+    next to it) with ghosts take max(p, 0) of both pressures: a wall pushes such a particle and
+    never pulls it."""
 
     name = "forces"
     schedule = "probe"
@@ -257,34 +296,66 @@ class BodyForces(ProbeFamily):
         self.ps, self.grid, self.prm = particles, grid, params
         self.bodies, self.names = bodies, names
         dim = particles.dim
-        self.columns = [f"{n}_F{c}" for n in names for c in "xyz"[:dim]]
+        self.columns = [f"{n}_{q}{c}" for n in names for q in "FR" for c in "xyz"[:dim]]
         self.units = ["N/m" if dim == 2 else "N"] * len(self.columns)
         self.force = ti.Vector.field(particles.dim, ti.f64, MAX_BODIES)
-        self.FluidState = ti.types.struct(v_i=particles.real, p_i=particles.real)
+        self.reaction = ti.Vector.field(particles.dim, ti.f64, MAX_BODIES)
+        self.FluidState = ti.types.struct(
+            v_i=particles.real, p_i=particles.real, isolated=ti.i32, difference=ti.i32
+        )
+        self.SurfaceScan = ti.types.struct(phase=ti.i32, in_sf=ti.i32)
+
+    @ti.func
+    def surface_pair(self, j, r_ji, d2, acc: ti.template()):
+        """S_F as the right-hand side defines it: i or a same-phase neighbour on the surface."""
+        if self.ps.pair_kind(acc.phase, j) == SAME_PHASE and self.ps.fs[j] == 1:
+            acc.in_sf = 1
 
     @ti.func
     def force_pair(self, j, r_ji, d2, acc: ti.template()):
-        """V_i V_j (p_i + p_j) grad_i W_ij onto ghost j's body (numerics §10)."""
-        if self.ps.kind[j] != FLUID and d2 > 0.0:
+        """V_i V_j (p_i + p_j) grad_i W_ij onto ghost j's body, and the fluid's own form of it."""
+        if self.ps.kind[j] == WALL and d2 > 0.0:
             gw = K.grad_factor(ti.sqrt(d2), self.prm.h[None], self.prm.a_d[None]) * r_ji
-            f = acc.v_i * self.ps.mass[j] * (acc.p_i + self.ps.p[j]) * gw
+            p_i, p_j = acc.p_i, self.ps.p[j]
+            if r_ji.dot(self.ps.wall_normal[j]) > 0.0:  # behind the ghost's plane: its mirror
+                p_j = p_i
+            if acc.isolated == 1:
+                p_i, p_j = ti.max(p_i, 0.0), ti.max(p_j, 0.0)
+            vv = acc.v_i * self.ps.mass[j]
+            f = vv * (p_i + p_j) * gw
+            r = f
+            if acc.difference == 1:
+                r = vv * (p_j - p_i) * gw
             self.force[self.ps.body[j]] += ti.cast(f, ti.f64)
+            self.reaction[self.ps.body[j]] += ti.cast(r, ti.f64)
 
     @ti.kernel
     def _compute(self):
         h = self.prm.h[None]
         for b in range(MAX_BODIES):
             self.force[b] = ti.Vector.zero(ti.f64, self.ps.dim)
+            self.reaction[b] = ti.Vector.zero(ti.f64, self.ps.dim)
         for i in range(self.ps.n[None]):
             if self.ps.kind[i] == FLUID:
-                acc = self.FluidState(v_i=self.ps.mass[i] / self.ps.rho[i], p_i=self.ps.p[i])
-                self.grid.for_each_neighbour(i, self.ps.pos[i], 4.0 * h * h, self.force_pair, acc)
+                x, p_i, fs_i = self.ps.pos[i], self.ps.p[i], self.ps.fs[i]
+                scan = self.SurfaceScan(phase=self.ps.phase[i], in_sf=fs_i)
+                if fs_i == 0:
+                    self.grid.for_each_neighbour(i, x, 4.0 * h * h, self.surface_pair, scan)
+                acc = self.FluidState(
+                    v_i=self.ps.mass[i] / self.ps.rho[i],
+                    p_i=p_i,
+                    isolated=ti.cast(self.ps.n_fluid_nb[i] < self.prm.isolated_count[None], ti.i32),
+                    difference=ti.cast(
+                        self.prm.tic[None] == 1 and p_i < 0.0 and scan.in_sf == 0, ti.i32
+                    ),
+                )
+                self.grid.for_each_neighbour(i, x, 4.0 * h * h, self.force_pair, acc)
 
     def sample(self, t: float | None = None) -> list[float]:
-        """F_x, F_y (, F_z) of each logged body, in order."""
+        """F_x, F_y (, F_z), then R_x, R_y (, R_z) of each logged body, in order."""
         self._compute()
-        f = self.force.to_numpy()
-        return [float(v) for b in self.bodies for v in f[b]]
+        f, r = self.force.to_numpy(), self.reaction.to_numpy()
+        return [float(v) for b in self.bodies for v in np.concatenate([f[b], r[b]])]
 
 
 @ti.data_oriented
@@ -403,6 +474,9 @@ def _angular_velocity(m, rel, u) -> float:
 def diagnostics(state: dict, void_radius: float) -> list[float]:
     """Global measures of the fluid from host copies of the particle fields."""
     fl = state["kind"] == FLUID
+    dim = state["pos"].shape[1]
+    if not fl.any():  # every particle has left the domain (runtime.escaped = remove)
+        return [0.0, 0.0] + [0.0] * dim + [0.0, 0.0, float("nan"), 0.0, 0, 0]
     x, u, m, rho = state["pos"][fl], state["vel"][fl], state["mass"][fl], state["rho"][fl]
     fs = state["fs"][fl] == 1
     centre = (m[:, None] * x).sum(0) / m.sum()
