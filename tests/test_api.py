@@ -25,6 +25,15 @@ def test_run_returns_the_run_directory_with_units_and_snapshots(tmp_path):
     assert run.info["config"]["output"]["snapshot_interval"] == 0.05
 
 
+def test_run_without_out_returns_the_default_run_directory(tmp_path, monkeypatch):
+    """No `out`: the run goes to runs/<case.name> and run() returns it (it imported a module
+    that does not exist before)."""
+    monkeypatch.chdir(tmp_path)
+    run = taichi_sph.run(CONFIGS / "hydrostatic.yaml", resolution=10, end_time=0.02)
+    assert run.path.resolve() == (tmp_path / "runs" / "hydrostatic").resolve()
+    assert (tmp_path / "runs" / "hydrostatic" / "run.json").exists()
+
+
 def test_a_mistake_in_the_overrides_raises(tmp_path):
     with pytest.raises(taichi_sph.RunError):
         taichi_sph.run(CONFIGS / "hydrostatic.yaml", out=tmp_path / "r", scheme__nope=1)

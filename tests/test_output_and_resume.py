@@ -152,7 +152,7 @@ def test_escaped_particles_can_be_removed_and_accounted_for_instead(tmp_path):
     res = simulate(
         tmp_path,
         "--end-time",
-        "1.2",
+        "0.4",  # about a third has left by then; by 1.2 s all of it has
         "--set",
         "runtime.domain=[-0.5, -0.5, 1.5, 0.9]",
         "--set",

@@ -1,0 +1,211 @@
+"""Walls and the deck, term by term (numerics §8): each ghost reads its own face, walls that
+touch are one watertight boundary, a wetted ceiling holds suction, and a wall neither holds
+nor loads a few stray particles."""
+
+import glob
+from pathlib import Path
+
+import meshio
+import numpy as np
+import pytest
+import yaml
+
+from taichi_sph.setup import case as C
+from taichi_sph.setup import config
+from validation.references import load_probe_csv
+
+CASES = Path(__file__).parent / "cases"
+RHO, G = 1000.0, 9.81
+DX = 0.02  # the plate cases: H/dx = 20 on 0.4 m
+
+
+def plate_case(plate, left=0.4, right=0.0, end=1.0):
+    """A plate standing on the tank floor (H/dx = 20, dx = 0.02 m), water `left` m deep left
+    of it and `right` m deep right of it."""
+    fluid = [{"name": "left", "box": [0.0, 0.0, plate[0], left], "pressure": "hydrostatic"}]
+    if right:
+        fluid.append(
+            {"name": "right", "box": [plate[2], 0.0, 1.2, right], "pressure": "hydrostatic"}
+        )
+    return {
+        "case": {"name": "plate", "end_time": end, "reference_depth": 0.4},
+        "resolution": {"h_over_dx": 20},
+        "physics": {"gravity": [0.0, -G]},
+        "fluid": fluid,
+        "walls": [
+            {"name": "tank", "type": "tank", "box": [0.0, 0.0, 1.2, 0.7]},
+            {"name": "plate", "type": "rectangle", "box": list(plate), "force": True},
+        ],
+        "output": {"snapshot_interval": 0.25, "probe_interval": 0.01},
+        "runtime": {"escaped": "remove"},
+    }
+
+
+def run_raw(raw: dict, tmp_path) -> Path:
+    """Write a case mapping to YAML and run it in-process; the run directory."""
+    from taichi_sph import api
+
+    path = tmp_path / f"{raw['case']['name']}.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    return api.run(path, tmp_path / "run").path
+
+
+def ghosts_of(raw):
+    cs = C.build(config.resolve(raw))
+    a = cs.arrays
+    g = a["kind"] == 1
+    return a["pos"][g], a["wall_normal"][g], a["body"][g]
+
+
+def test_each_ghost_points_at_an_open_face_of_its_body():
+    """A plate on the floor: no ghost points at the buried foot of the plate; the floor ghosts
+    beside the foot point up; a plate 5 dx thick splits its ghosts between its two faces."""
+    x, n, b = ghosts_of(plate_case([0.43, 0.0, 0.53, 0.6], right=0.1))
+    assert np.allclose(np.linalg.norm(n, axis=1), 1.0)
+    foot = (b == 1) & (x[:, 1] > 0.0) & (x[:, 1] < 0.02)  # the plate's bottom row
+    assert np.all(np.abs(n[foot, 0]) > 0.99), n[foot]  # sideways, to the water
+    left = (b == 1) & (np.abs(x[:, 0] - 0.44) < 1e-9) & (x[:, 1] > 0.02) & (x[:, 1] < 0.5)
+    right = (b == 1) & (np.abs(x[:, 0] - 0.52) < 1e-9) & (x[:, 1] > 0.02) & (x[:, 1] < 0.5)
+    assert np.allclose(n[left], [-1.0, 0.0]) and np.allclose(n[right], [1.0, 0.0])
+    floor = (b == 0) & (x[:, 1] < 0) & ((x[:, 0] < 0.35) | (x[:, 0] > 0.6)) & (x[:, 0] > 0.1)
+    floor &= x[:, 0] < 1.1  # not the tank's corners
+    assert np.allclose(n[floor], [0.0, 1.0])
+    # the floor ghosts under the plate's foot push on the plate: they carry its load
+    under = (x[:, 1] < 0) & (x[:, 1] > -0.02) & (x[:, 0] > 0.44) & (x[:, 0] < 0.52)
+    assert np.all(b[under] == 1), b[under]
+
+
+def _crossings(run):
+    """Fluid particles below the floor, outside the tank or inside the plate, any snapshot."""
+    worst = 0
+    for path in sorted(glob.glob(str(run / "snapshots" / "*.vtu"))):
+        m = meshio.read(path)
+        x = m.points[np.asarray(m.point_data["kind"]) == 0][:, :2]
+        out = (x[:, 1] < 0.0) | (x[:, 0] < 0.0) | (x[:, 0] > 1.2)
+        worst = max(worst, int(out.sum()))
+    return worst
+
+
+@pytest.mark.parametrize(
+    "plate, right",
+    [
+        ([0.43, 0.0, 0.55, 0.6], 0.0),  # water on one side only
+        ([0.43, 0.0, 0.55, 0.6], 0.1),  # 6 dx, water on both sides
+        ([0.43, 0.0, 0.53, 0.6], 0.1),  # 5 dx: thinner than two kernel supports
+    ],
+    ids=["one-side", "both-sides", "thin"],
+)
+def test_a_plate_on_the_floor_is_watertight_and_carries_its_load(
+    taichi_backend, tmp_path, plate, right
+):
+    """The issue's plate on the tank floor, off the fluid lattice by dx/2: no particle crosses
+    a wall at any time, and the plate's F_x is the hydrostatic difference
+    rho g (h_l^2 - h_r^2) / 2 within 2 % (depths from the water's own volumes)."""
+    run = run_raw(plate_case(plate, right=right), tmp_path)
+    m0 = meshio.read(sorted(glob.glob(str(run / "snapshots" / "*.vtu")))[0])
+    x0 = m0.points[np.asarray(m0.point_data["kind"]) == 0]
+    h_l = np.count_nonzero(x0[:, 0] < plate[0]) * DX * DX / plate[0]
+    h_r = np.count_nonzero(x0[:, 0] > plate[2]) * DX * DX / (1.2 - plate[2])
+    assert _crossings(run) == 0
+    diag = load_probe_csv(run / "probes" / "diagnostics.csv")
+    assert diag["in_walls"].max() == 0
+    f = load_probe_csv(run / "probes" / "forces.csv")
+    fx = f["plate_Fx"][f["time"] > 0.6].mean()
+    ref = RHO * G * (h_l**2 - h_r**2) / 2
+    assert abs(fx / ref - 1) < 0.02, (fx, ref)
+
+
+def lid_box(fluid: list, res: int = 20) -> dict:
+    """A 0.4 m x 0.2 m tank closed by a lid body (a rectangle on the tank's walls)."""
+    return {
+        "case": {"name": "lid", "end_time": 1.0, "reference_depth": 0.2},
+        "resolution": {"h_over_dx": res},
+        "physics": {"gravity": [0.0, -G]},
+        "fluid": fluid,
+        "walls": [
+            {"name": "tank", "type": "tank", "box": [0.0, 0.0, 0.4, 0.2]},
+            {"name": "lid", "type": "rectangle", "box": [-0.05, 0.2, 0.45, 0.25], "force": True},
+        ],
+        "runtime": {"escaped": "remove"},
+    }
+
+
+def solver_with(raw: dict, tension: np.ndarray, p0: float):
+    """The case's solver, the `tension` particles' pressure set to p0 (a hydrostatic field
+    shifted by p0 when tension selects all water) and their masses to match (V = dx^2)."""
+    from taichi_sph.output.probes import BodyForces
+    from taichi_sph.runner.solver import Solver
+    from taichi_sph.scheme import eos
+
+    cs = C.build(config.resolve(raw))
+    a, ph = cs.arrays, cs.phases[0]
+    sel = tension(a)
+    p = eos.pressure_numpy(a["rho"][sel], ph.rho0, ph.c0, ph.gamma) + p0
+    a["rho"][sel] = eos.density_numpy(p, ph.rho0, ph.c0, ph.gamma)
+    a["mass"][sel] = a["rho"][sel] * cs.dx**2
+    s = Solver(cs)
+    return s, BodyForces(s.ps, s.grid, s.prm, [1], ["lid"]), cs
+
+
+def test_water_under_a_wetted_lid_keeps_its_suction(taichi_backend):
+    """A closed box full of water at p = rho g (H - y) - 500 Pa: the lid carries the suction,
+    F_y = -500 Pa x 0.4 m = -200 N/m, within 3 % for 0.5 s (before the ghost clamp was tied
+    to the face's wetting, the lid's ghosts dropped the hydrostatic part of the extrapolation,
+    the water let go of the lid and F_y went to +40 N/m)."""
+    raw = lid_box([{"name": "water", "box": [0.0, 0.0, 0.4, 0.2], "pressure": "hydrostatic"}])
+    s, forces, _ = solver_with(raw, lambda a: a["kind"] == 0, -500.0)
+    fy = []
+    while s.t < 0.5:
+        s.begin_step()
+        if s.steps % 20 == 0:
+            fy.append(forces.sample()[1])
+        s.finish_step()
+    fy = np.asarray(fy)
+    assert np.all(np.abs(fy / -200.0 - 1) < 0.03), fy
+
+
+def test_a_few_particles_left_under_a_lid_fall_off_and_do_not_load_it(taichi_backend):
+    """Three water particles in tension (-200 Pa) left under the lid above a shallow pool:
+    the wall never pulls a free-surface particle, so they leave the lid within 0.1 s, the
+    lid's force stays within 1.5 x their weight, and until they reach the pool they fall no
+    faster than free fall allows (+30 %). Before, the wall copied their tension and held them
+    there for good."""
+    dx = 0.01
+    raw = lid_box(
+        [
+            {"name": "pool", "box": [0.0, 0.0, 0.4, 0.05], "pressure": "hydrostatic"},
+            {"name": "clump", "box": [0.2 - 1.5 * dx, 0.2 - dx, 0.2 + 1.5 * dx, 0.2]},
+        ]
+    )
+    s, forces, cs = solver_with(raw, lambda a: (a["kind"] == 0) & (a["pos"][:, 1] > 0.1), -200.0)
+    clump = np.nonzero((cs.arrays["kind"] == 0) & (cs.arrays["pos"][:, 1] > 0.1))[0]
+    weight = cs.arrays["mass"][clump].sum() * G
+    f_max, v_max, left_at = 0.0, 0.0, None
+    while s.t < 0.25:
+        s.begin_step()
+        st = s.state(("pos", "vel", "pid"))
+        k = np.isin(st["pid"], clump)
+        f_max = max(f_max, abs(forces.sample()[1]))
+        if st["pos"][k, 1].min() > 0.1:  # still falling, clear of the pool
+            v_max = max(v_max, np.linalg.norm(st["vel"][k], axis=1).max())
+        if left_at is None and st["pos"][k, 1].max() < 0.2 - 2.5 * dx:
+            left_at = s.t
+        s.finish_step()
+    assert left_at is not None and left_at < 0.1, left_at
+    assert f_max < 1.5 * weight, (f_max, weight)
+    assert v_max < 1.3 * np.sqrt(2 * G * (0.195 - 0.1)), v_max
+
+
+def test_an_obstacle_on_the_flume_bed_under_a_passing_wave_is_watertight(taichi_backend, tmp_path):
+    """tests/cases/bed_step.yaml: the piston flume with a 0.12 m step on the bed in the wave's
+    path. No particle gets into the step or the floor at any time (diagnostics in_walls), and
+    the step's vertical load averages the still-water weight on its top,
+    rho g (0.4 - 0.12) 0.4 m, within 3 %."""
+    from taichi_sph import api
+
+    run = api.run(CASES / "bed_step.yaml", tmp_path / "run").path
+    diag = load_probe_csv(run / "probes" / "diagnostics.csv")
+    assert diag["in_walls"].max() == 0
+    f = load_probe_csv(run / "probes" / "forces.csv")
+    ref = -RHO * G * (0.4 - 0.12) * 0.4
+    assert abs(f["step_Fy"].mean() / ref - 1) < 0.03, f["step_Fy"].mean() / ref
