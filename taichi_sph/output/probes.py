@@ -283,9 +283,8 @@ class BodyForces(ProbeFamily):
     - R (`<body>_Rx`, ...): minus the force the body's ghosts put on the fluid in the momentum
       equation. It differs from F only where TIC's difference form acts: for fluid in tension
       away from the free surface the fluid feels (p_j - p_i), not (p_i + p_j).
-    Both use the scheme's wall rule: the pairs of a particle in S_F (on the free surface or
-    next to it) with ghosts take max(p, 0) of both pressures: a wall pushes such a particle and
-    never pulls it."""
+    Both use the scheme's mirror rule (a ghost mirrors fluid behind its plane) and take
+    max(p, 0) of both pressures in an isolated particle's pairs."""
 
     name = "forces"
     schedule = "probe"
@@ -301,7 +300,7 @@ class BodyForces(ProbeFamily):
         self.force = ti.Vector.field(particles.dim, ti.f64, MAX_BODIES)
         self.reaction = ti.Vector.field(particles.dim, ti.f64, MAX_BODIES)
         self.FluidState = ti.types.struct(
-            v_i=particles.real, p_i=particles.real, isolated=ti.i32, difference=ti.i32
+            v_i=particles.real, p_i=particles.real, no_pull=ti.i32, difference=ti.i32
         )
         self.SurfaceScan = ti.types.struct(phase=ti.i32, in_sf=ti.i32)
 
@@ -317,9 +316,9 @@ class BodyForces(ProbeFamily):
         if self.ps.kind[j] == WALL and d2 > 0.0:
             gw = K.grad_factor(ti.sqrt(d2), self.prm.h[None], self.prm.a_d[None]) * r_ji
             p_i, p_j = acc.p_i, self.ps.p[j]
-            if r_ji.dot(self.ps.wall_normal[j]) > 0.0:  # behind the ghost's plane: its mirror
+            if self.ps.behind(j, r_ji):  # the ghost mirrors i
                 p_j = p_i
-            if acc.isolated == 1:
+            if acc.no_pull == 1:
                 p_i, p_j = ti.max(p_i, 0.0), ti.max(p_j, 0.0)
             vv = acc.v_i * self.ps.mass[j]
             f = vv * (p_i + p_j) * gw
@@ -341,10 +340,11 @@ class BodyForces(ProbeFamily):
                 scan = self.SurfaceScan(phase=self.ps.phase[i], in_sf=fs_i)
                 if fs_i == 0:
                     self.grid.for_each_neighbour(i, x, 4.0 * h * h, self.surface_pair, scan)
+                isolated = self.ps.n_fluid_nb[i] < self.prm.isolated_count[None]
                 acc = self.FluidState(
                     v_i=self.ps.mass[i] / self.ps.rho[i],
                     p_i=p_i,
-                    isolated=ti.cast(self.ps.n_fluid_nb[i] < self.prm.isolated_count[None], ti.i32),
+                    no_pull=ti.cast(isolated, ti.i32),
                     difference=ti.cast(
                         self.prm.tic[None] == 1 and p_i < 0.0 and scan.in_sf == 0, ti.i32
                     ),

@@ -73,19 +73,12 @@ class DeltaPlusScheme:
             sum_gw=vec,
             tension_pgw=vec,
             wall_tension=vec,
-            wall_gw=vec,
             in_wall=ti.i32,
             isolated=ti.i32,
             visc=vec,
             shift_sum=vec,
             wall_dir=vec,
         )
-
-    @ti.func
-    def behind(self, j, r_ji):
-        """Fluid i lies behind ghost j's plane, (r_i - r_j).n_j < 0: the far face of a thin
-        body, or fluid that got into the wall (numerics §8)."""
-        return r_ji.dot(self.ps.wall_normal[j]) > 0.0  # r_ji = r_j - r_i
 
     @ti.func
     def neighbour_density_volume(self, j, phase_i):
@@ -123,7 +116,7 @@ class DeltaPlusScheme:
         kind = self.ps.pair_kind(acc.phase, j)
         if kind != OTHER_PHASE:
             rho_j, v_j = self.neighbour_density_volume(j, acc.phase)
-            if kind == GHOST and self.behind(j, r_ji):
+            if kind == GHOST and self.ps.behind(j, r_ji):
                 rho_j = acc.rho_i  # the ghost mirrors the particle (numerics §8)
             gw = K.grad_factor(ti.sqrt(d2), self.prm.h[None], self.prm.a_d[None]) * r_ji * v_j
             acc.m += r_ji.outer_product(gw)
@@ -176,7 +169,7 @@ class DeltaPlusScheme:
         p_j = self.ps.p[j]
         if kind == GHOST:
             acc.wall_dir += gw * v_j
-            if self.behind(j, r_ji):
+            if self.ps.behind(j, r_ji):
                 # the ghost's state is for the other side: it mirrors i (numerics §8)
                 p_j, rho_j = acc.p_i, acc.rho_i
                 if d < 1.5 * self.prm.dx[None]:  # a near ghost, not a thin body's far face
@@ -187,7 +180,6 @@ class DeltaPlusScheme:
         acc.sum_gw += gw * v_j
         if kind == GHOST:
             acc.wall_tension += ti.min(p_j, 0.0) * gw * v_j
-            acc.wall_gw += gw * v_j
 
         if kind != OTHER_PHASE and d2 > 0.0:  # (coincident particles: no 1/r^2 terms)
             grad_rho_j = acc.grad_rho_i  # ghosts take <grad rho>_i (numerics §8)
@@ -227,7 +219,6 @@ class DeltaPlusScheme:
                     sum_gw=zero,
                     tension_pgw=zero,
                     wall_tension=zero,
-                    wall_gw=zero,
                     in_wall=0,
                     isolated=ti.cast(self.ps.n_fluid_nb[i] < self.prm.isolated_count[None], ti.i32),
                     visc=zero,
@@ -243,7 +234,7 @@ class DeltaPlusScheme:
                 if acc.isolated == 1:
                     grad_p -= acc.tension_pgw + ti.min(p_i, 0.0) * acc.sum_gw
                 elif acc.in_sf == 1 or acc.in_wall == 1:
-                    grad_p -= acc.wall_tension + ti.min(p_i, 0.0) * acc.wall_gw
+                    grad_p -= acc.wall_tension + ti.min(p_i, 0.0) * acc.wall_dir
                 accel = g - grad_p / rho_i + alpha_i * h * c0 * rho0 / rho_i * acc.visc
                 self.ps.drho[i] = acc.drho_cont + delta_i * h * c0 * acc.drho_diff
                 self.ps.dvel[i] = accel

@@ -18,14 +18,22 @@ def w_numpy(r, h: float, dim: int):
     return normalisation(dim, h) * (1.0 - 0.5 * q) ** 4 * (2.0 * q + 1.0)
 
 
+def _support_lattice(dim: int, dx: float, h: float):
+    """Offsets of the dx lattice points around a particle out to its support 2h (and a little
+    beyond: W vanishes there)."""
+    import numpy as np
+
+    k = np.arange(-int(2 * h / dx) - 1, int(2 * h / dx) + 2) * dx
+    return np.stack(np.meshgrid(*[k] * dim, indexing="ij"), -1).reshape(-1, dim)
+
+
 def half_support_sum(dim: int, dx: float, h: float) -> float:
     """sum_j W(r_j) over the dx lattice points on one side of a lattice plane through the
     origin, those on the plane (the origin too) at half weight: a fully filled half of a
     support (numerics §8, the ghosts' wet test)."""
     import numpy as np
 
-    k = np.arange(-int(2 * h / dx) - 1, int(2 * h / dx) + 2) * dx
-    pts = np.stack(np.meshgrid(*[k] * dim, indexing="ij"), -1).reshape(-1, dim)
+    pts = _support_lattice(dim, dx, h)
     wgt = w_numpy(np.linalg.norm(pts, axis=1), h, dim)
     z = pts[:, -1]
     return float(wgt[z > 1e-9 * dx].sum() + 0.5 * wgt[np.abs(z) <= 1e-9 * dx].sum())
@@ -35,9 +43,7 @@ def support_count(dim: int, dx: float, h: float) -> int:
     """Neighbours of a particle with a full support on the dx lattice (the origin excluded)."""
     import numpy as np
 
-    k = np.arange(-int(2 * h / dx) - 1, int(2 * h / dx) + 2) * dx
-    pts = np.stack(np.meshgrid(*[k] * dim, indexing="ij"), -1).reshape(-1, dim)
-    r = np.linalg.norm(pts, axis=1)
+    r = np.linalg.norm(_support_lattice(dim, dx, h), axis=1)
     return int(np.count_nonzero((r > 0) & (r < 2 * h - 1e-9 * dx)))
 
 

@@ -108,6 +108,12 @@ class Particles:
                 res = SAME_PHASE
         return res
 
+    @ti.func
+    def behind(self, j, r_ji):
+        """A fluid particle at r_j - r_ji lies behind ghost j's plane, (r_i - r_j).n_j < 0: on a
+        thin body's far face, or inside the wall (numerics §8)."""
+        return r_ji.dot(self.wall_normal[j]) > 0.0  # r_ji = r_j - r_i
+
     def count(self) -> int:
         return int(self.n[None])
 

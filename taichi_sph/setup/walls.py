@@ -142,16 +142,12 @@ class Faces:
         return out
 
     def samples(self, spacing: float) -> np.ndarray:
-        """Points on every face, `spacing` apart."""
+        """Points on every face, at most `spacing` apart (cell centres of a face grid)."""
         out = []
         for a, c, lo, hi in self.faces:
+            cells = np.maximum(1, np.ceil((hi - lo) / spacing)).astype(int)
             axes = [
-                [c]
-                if k == a
-                else lo[k]
-                + (np.arange(max(1, int(math.ceil((hi[k] - lo[k]) / spacing)))) + 0.5)
-                * (hi[k] - lo[k])
-                / max(1, int(math.ceil((hi[k] - lo[k]) / spacing)))
+                [c] if k == a else lo[k] + (np.arange(cells[k]) + 0.5) * (hi[k] - lo[k]) / cells[k]
                 for k in range(self.dim)
             ]
             out.append(np.stack([g.ravel() for g in np.meshgrid(*axes, indexing="ij")], axis=1))
