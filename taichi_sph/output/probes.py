@@ -26,9 +26,11 @@ import taichi as ti
 from taichi_sph.scheme import kernel as K
 from taichi_sph.scheme.neighbours import CellGrid
 from taichi_sph.scheme.particles import (
+    AIR,
     ESCAPED,
     FLUID,
     MAX_BODIES,
+    OTHER_PHASE,
     SAME_PHASE,
     WALL,
     WATER,
@@ -300,22 +302,27 @@ class BodyForces(ProbeFamily):
         self.force = ti.Vector.field(particles.dim, ti.f64, MAX_BODIES)
         self.reaction = ti.Vector.field(particles.dim, ti.f64, MAX_BODIES)
         self.FluidState = ti.types.struct(
-            v_i=particles.real, p_i=particles.real, no_pull=ti.i32, difference=ti.i32
+            v_i=particles.real, p_i=particles.real, phase=ti.i32, no_pull=ti.i32, difference=ti.i32
         )
-        self.SurfaceScan = ti.types.struct(phase=ti.i32, in_sf=ti.i32)
+        self.SurfaceScan = ti.types.struct(phase=ti.i32, in_sf=ti.i32, interface=ti.i32)
 
     @ti.func
     def surface_pair(self, j, r_ji, d2, acc: ti.template()):
-        """S_F as the right-hand side defines it: i or a same-phase neighbour on the surface."""
-        if self.ps.pair_kind(acc.phase, j) == SAME_PHASE and self.ps.fs[j] == 1:
+        """S_F as the right-hand side defines it: i or a same-phase neighbour on the surface; and
+        whether another phase is in the support (the interface: the sum form, numerics §13)."""
+        kind = self.ps.pair_kind(acc.phase, j)
+        if kind == SAME_PHASE and self.ps.fs[j] == 1:
             acc.in_sf = 1
+        if kind == OTHER_PHASE:
+            acc.interface = 1
 
     @ti.func
     def force_pair(self, j, r_ji, d2, acc: ti.template()):
         """V_i V_j (p_i + p_j) grad_i W_ij onto ghost j's body, and the fluid's own form of it."""
         if self.ps.kind[j] == WALL and d2 > 0.0:
             gw = K.grad_factor(ti.sqrt(d2), self.prm.h[None], self.prm.a_d[None]) * r_ji
-            p_i, p_j = acc.p_i, self.ps.p[j]
+            p_i = acc.p_i
+            p_j, _ = self.ps.ghost_state(j, acc.phase)  # air loads the body too (numerics §13)
             if self.ps.behind(j, r_ji):  # the ghost mirrors i
                 p_j = p_i
             if acc.no_pull == 1:
@@ -337,16 +344,21 @@ class BodyForces(ProbeFamily):
         for i in range(self.ps.n[None]):
             if self.ps.kind[i] == FLUID:
                 x, p_i, fs_i = self.ps.pos[i], self.ps.p[i], self.ps.fs[i]
-                scan = self.SurfaceScan(phase=self.ps.phase[i], in_sf=fs_i)
+                scan = self.SurfaceScan(phase=self.ps.phase[i], in_sf=fs_i, interface=0)
                 if fs_i == 0:
                     self.grid.for_each_neighbour(i, x, 4.0 * h * h, self.surface_pair, scan)
                 isolated = self.ps.n_fluid_nb[i] < self.prm.isolated_count[None]
                 acc = self.FluidState(
                     v_i=self.ps.mass[i] / self.ps.rho[i],
                     p_i=p_i,
+                    phase=self.ps.phase[i],
                     no_pull=ti.cast(isolated, ti.i32),
                     difference=ti.cast(
-                        self.prm.tic[None] == 1 and p_i < 0.0 and scan.in_sf == 0, ti.i32
+                        self.prm.tic[None] == 1
+                        and p_i < 0.0
+                        and scan.in_sf == 0
+                        and scan.interface == 0,
+                        ti.i32,
                     ),
                 )
                 self.grid.for_each_neighbour(i, x, 4.0 * h * h, self.force_pair, acc)
@@ -449,6 +461,10 @@ def diagnostic_columns(dim: int) -> list[str]:
             "interior_voids",
             "escaped",
             "in_walls",
+            "air_particles",
+            "air_mass",
+            "air_removed",
+            "air_max_speed",
         ]
     )
 
@@ -460,6 +476,7 @@ def diagnostic_units(dim: int) -> list[str]:
         [f"m^3{w}", f"J{w}"]
         + [f"kg m/s{w}"] * dim
         + ["1/s", "1/s", "kg/m^3", "m/s", "-", "-", "-", "-"]
+        + ["-", f"kg{w}", "-", "m/s"]
     )
 
 
@@ -471,12 +488,28 @@ def _angular_velocity(m, rel, u) -> float:
     return float((m * cross).sum() / inertia) if inertia > 0 else 0.0
 
 
+def air_diagnostics(state: dict) -> list[float]:
+    """Air particles in the flow, their mass, those removed (left the window or the domain),
+    their largest speed (numerics §13)."""
+    air = state["phase"] == AIR
+    live = air & (state["kind"] == FLUID)
+    speed = np.linalg.norm(state["vel"][live], axis=1)
+    return [
+        int(live.sum()),
+        float(state["mass"][live].sum()),
+        int(np.count_nonzero(air & (state["kind"] == ESCAPED))),
+        float(speed.max()) if live.any() else 0.0,
+    ]
+
+
 def diagnostics(state: dict, void_radius: float) -> list[float]:
-    """Global measures of the fluid from host copies of the particle fields."""
-    fl = state["kind"] == FLUID
+    """Global measures of the water from host copies of the particle fields."""
+    water = state["phase"] == WATER
+    fl = (state["kind"] == FLUID) & water
     dim = state["pos"].shape[1]
     if not fl.any():  # every particle has left the domain (runtime.escaped = remove)
-        return [0.0, 0.0] + [0.0] * dim + [0.0, 0.0, float("nan"), 0.0, 0, 0]
+        escaped = int(np.count_nonzero((state["kind"] == ESCAPED) & water))
+        return [0.0, 0.0] + [0.0] * dim + [0.0, 0.0, float("nan"), 0.0, 0, 0, escaped]
     x, u, m, rho = state["pos"][fl], state["vel"][fl], state["mass"][fl], state["rho"][fl]
     fs = state["fs"][fl] == 1
     centre = (m[:, None] * x).sum(0) / m.sum()
@@ -497,7 +530,7 @@ def diagnostics(state: dict, void_radius: float) -> list[float]:
             float(speed.max()),
             int(fs.sum()),
             voids,
-            int(np.count_nonzero(state["kind"] == ESCAPED)),
+            int(np.count_nonzero((state["kind"] == ESCAPED) & water)),
         ]
     )
 
@@ -556,8 +589,8 @@ class Diagnostics(ProbeFamily):
         return through_walls(x, self.case.walls, self.case.dx, t)
 
     def sample(self, t: float) -> list:
-        state = self.solver.state(("pos", "vel", "rho", "mass", "kind", "fs"))
-        fluid = state["pos"][state["kind"] == FLUID]
+        state = self.solver.state(("pos", "vel", "rho", "mass", "kind", "phase", "fs"))
+        fluid = state["pos"][(state["kind"] == FLUID) & (state["phase"] == WATER)]
         bad = self._through_walls(fluid, t)
         n_bad = int(bad.sum())
         if n_bad > self.in_walls:
@@ -567,7 +600,7 @@ class Diagnostics(ProbeFamily):
                 " (diagnostics.csv: in_walls)"
             )
         self.in_walls = n_bad
-        return diagnostics(state, self.void_radius) + [n_bad]
+        return diagnostics(state, self.void_radius) + [n_bad] + air_diagnostics(state)
 
 
 def probe_families(solver, case) -> list:

@@ -4,7 +4,9 @@ Walls are layers of ghost particles. Each wall body moves rigidly with its presc
 displacement d(t); ghosts take the body's velocity (used in the continuity equation: free slip)
 and their pressure is extrapolated from the fluid with the body-acceleration correction. A ghost
 reads only the fluid on its own face's side (wall_normal, setup.walls), and it holds tension only
-where that face is wetted (numerics §8).
+where that face is wetted (numerics §8). With air present every ghost holds two states, one per
+phase, each extrapolated from its own phase only (numerics §13): water next to a wall never feels
+the air's pressure through the wall, nor air the water's.
 """
 
 import numpy as np
@@ -13,7 +15,7 @@ import taichi as ti
 from taichi_sph.scheme import eos
 from taichi_sph.scheme import kernel as K
 from taichi_sph.scheme.neighbours import CellGrid
-from taichi_sph.scheme.particles import FLUID, MAX_BODIES, WALL, WATER, Particles
+from taichi_sph.scheme.particles import AIR, FLUID, MAX_BODIES, N_PHASES, WALL, WATER, Particles
 
 
 @ti.data_oriented
@@ -23,10 +25,11 @@ class GhostBoundary:
             raise ValueError(f"at most {MAX_BODIES} wall bodies")
         self.ps, self.grid, self.motions, self.prm = particles, grid, motions, params
         self.moving = any(not m.is_fixed for m in motions)
+        per_phase = ti.types.vector(N_PHASES, particles.real)
         self.ShepardSums = ti.types.struct(
-            sw=particles.real,
-            sp=particles.real,
-            srho=ti.types.vector(particles.dim, particles.real),
+            sw=per_phase,
+            sp=per_phase,
+            srho=ti.types.matrix(N_PHASES, particles.dim, particles.real),
             s_walls=particles.real,
             n_w=ti.types.vector(particles.dim, particles.real),
             any_side=ti.i32,
@@ -65,21 +68,41 @@ class GhostBoundary:
         on_side = acc.any_side == 1 or side > 0.0
         wgt = K.w(ti.sqrt(d2), self.prm.h[None], self.prm.a_d[None])
         if self.ps.kind[f] == FLUID and on_side:
-            acc.sw += wgt
-            acc.sp += self.ps.p[f] * wgt
-            acc.srho += self.ps.rho[f] * (-r_fw) * wgt  # r_wf = r_w - r_f
+            k = self.ps.phase[f]
+            acc.sw[k] += wgt
+            acc.sp[k] += self.ps.p[f] * wgt
+            for a in ti.static(range(self.ps.dim)):
+                acc.srho[k, a] += self.ps.rho[f] * (-r_fw[a]) * wgt  # r_wf = r_w - r_f
         if self.ps.kind[f] == WALL:
             if ti.abs(side) < 1e-6 * self.prm.dx[None]:
                 acc.s_walls += 0.5 * wgt  # the ghost's own layer: on the plane
             elif side > 0.0:
                 acc.s_walls += wgt
 
+    @ti.func
+    def phase_state(self, acc: ti.template(), k, g_rel, wet_sum):
+        """(p_w, rho_w) of phase k from its Shepard sums; p_w >= 0 where k does not wet the face."""
+        pw = 0.0
+        if acc.sw[k] > 0.0:
+            srho = ti.Vector([acc.srho[k, a] for a in ti.static(range(self.ps.dim))])
+            pw = (acc.sp[k] + g_rel.dot(srho)) / acc.sw[k]
+            # a face that is not wetted meets a free surface (a contact line): tension
+            # there would suck water up the wall; a wetted face keeps it (suction)
+            if acc.any_side == 0 and acc.sw[k] < wet_sum:
+                pw = ti.max(pw, 0.0)
+        # the density phase k sees there (inverse EOS, numerics §8), once per stage rather
+        # than once per fluid neighbour
+        rho = eos.density(
+            pw, self.ps.rho0[k], self.ps.B[k], self.ps.gamma[k], self.prm.eos_floor[None]
+        )
+        return pw, rho
+
     @ti.kernel
     def extrapolate_pressure(self):
         """p_w = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf] / sum_f W_wf over the fluid
-        on the face side (numerics §8). The face is wetted where the fluid fills at least
-        wall_wet_fraction of what the walls leave open of that half of the support,
-        sum_f W_wf >= wall_wet_fraction (S_half - sum_walls W_wj); elsewhere p_w >= 0."""
+        of one phase on the face side (numerics §8, §13). The face is wetted where that phase
+        fills at least wall_wet_fraction of what the walls leave open of that half of the
+        support, sum_f W_wf >= wall_wet_fraction (S_half - sum_walls W_wj); elsewhere p_w >= 0."""
         h, g = self.prm.h[None], self.prm.gravity[None]
         wet, s_half = self.prm.wall_wet_fraction[None], self.prm.half_support_sum[None]
         for w in range(self.ps.n[None]):
@@ -87,9 +110,9 @@ class GhostBoundary:
                 xw = self.ps.pos[w]
                 n_w = self.ps.wall_normal[w]
                 acc = self.ShepardSums(
-                    sw=0.0,
-                    sp=0.0,
-                    srho=ti.Vector.zero(self.ps.real, self.ps.dim),
+                    sw=ti.Vector.zero(self.ps.real, N_PHASES),
+                    sp=ti.Vector.zero(self.ps.real, N_PHASES),
+                    srho=ti.Matrix.zero(self.ps.real, N_PHASES, self.ps.dim),
                     s_walls=0.5 * K.w(0.0, h, self.prm.a_d[None]),  # itself, on the plane
                     n_w=n_w,
                     any_side=ti.cast(n_w.norm_sqr() == 0.0, ti.i32),
@@ -98,20 +121,7 @@ class GhostBoundary:
                 # skip the neighbour loop; they get p = 0 as the loop would give them
                 if self.grid.fluid_nearby(self.grid.cell_coords(xw)):
                     self.grid.for_each_neighbour(w, xw, 4.0 * h * h, self.extrapolation_pair, acc)
-                pw = 0.0
-                if acc.sw > 0.0:
-                    pw = (acc.sp + (g - self.ps.body_acc[self.ps.body[w]]).dot(acc.srho)) / acc.sw
-                    # a face that is not wetted meets a free surface (a contact line): tension
-                    # there would suck water up the wall; a wetted face keeps it (suction)
-                    if acc.any_side == 0 and acc.sw < wet * (s_half - acc.s_walls):
-                        pw = ti.max(pw, 0.0)
-                self.ps.p[w] = pw
-                # the density water sees there (inverse EOS, numerics §8), once per stage rather
-                # than once per fluid neighbour
-                self.ps.rho[w] = eos.density(
-                    pw,
-                    self.ps.rho0[WATER],
-                    self.ps.B[WATER],
-                    self.ps.gamma[WATER],
-                    self.prm.eos_floor[None],
-                )
+                g_rel = g - self.ps.body_acc[self.ps.body[w]]
+                wet_sum = wet * (s_half - acc.s_walls)
+                self.ps.p[w], self.ps.rho[w] = self.phase_state(acc, WATER, g_rel, wet_sum)
+                self.ps.p_air[w], self.ps.rho_air[w] = self.phase_state(acc, AIR, g_rel, wet_sum)

@@ -48,6 +48,14 @@ def tic_pressure_gradient(p_i, sum_pj_gw, sum_gw, use_difference):
     return res
 
 
+@ti.func
+def interface_pressure(p_i, rho_i, p_j, rho_j):
+    """p_ij = (rho_j p_i + rho_i p_j) / (rho_i + rho_j), the density-weighted pair pressure of
+    Hu & Adams (2006) for a pair of different phases (numerics §13): it is the light phase's
+    pressure, so air does not feel the water's hydrostatic gradient through the kernel."""
+    return (rho_j * p_i + rho_i * p_j) / (rho_i + rho_j)
+
+
 @ti.data_oriented
 class DeltaPlusScheme:
     def __init__(self, particles: Particles, grid: CellGrid, params, damping: DampingRegions):
@@ -67,6 +75,7 @@ class DeltaPlusScheme:
             grad_rho_i=vec,
             with_shift=ti.i32,
             in_sf=ti.i32,
+            interface=ti.i32,
             drho_cont=real,
             drho_diff=real,
             sum_pgw=vec,
@@ -82,22 +91,17 @@ class DeltaPlusScheme:
 
     @ti.func
     def neighbour_density_volume(self, j, phase_i):
-        """rho_j and V_j as seen by a particle of phase_i. A ghost's density comes from the
-        inverse EOS of phase_i; its volume is its lattice cell (kept in `mass`): a ghost is a piece
-        of wall, and a pressure-dependent volume would make deep walls look thinner than the fluid
-        and shifting would drift particles into them."""
-        rho_j = self.ps.rho[j]  # a ghost holds water's density (boundary.extrapolate_pressure)
+        """rho_j and V_j as seen by a particle of phase_i. A ghost's density is its phase_i
+        state's (boundary.extrapolate_pressure: the inverse EOS of phase_i); its volume is its
+        lattice cell (kept in `mass`): a ghost is a piece of wall, and a pressure-dependent volume
+        would make deep walls look thinner than the fluid and shifting would drift particles
+        into them."""
+        rho_j = self.ps.rho[j]
         v_j = self.ps.mass[j]
         if self.ps.kind[j] == FLUID:
             v_j = self.ps.mass[j] / rho_j
-        elif phase_i != WATER:
-            rho_j = eos.density(
-                self.ps.p[j],
-                self.ps.rho0[phase_i],
-                self.ps.B[phase_i],
-                self.ps.gamma[phase_i],
-                self.prm.eos_floor[None],
-            )
+        else:
+            _, rho_j = self.ps.ghost_state(j, phase_i)
         return rho_j, v_j
 
     @ti.kernel
@@ -167,7 +171,12 @@ class DeltaPlusScheme:
         gw = K.grad_factor(d, h, a_d) * r_ji
         u_ji = self.ps.vel[j] - acc.u_i
         p_j = self.ps.p[j]
+        if kind == OTHER_PHASE:
+            acc.interface = 1
+            # p_i + p_j -> 2 p_ij across the interface (numerics §13)
+            p_j = 2.0 * interface_pressure(acc.p_i, acc.rho_i, p_j, rho_j) - acc.p_i
         if kind == GHOST:
+            p_j, _ = self.ps.ghost_state(j, acc.phase)
             acc.wall_dir += gw * v_j
             if self.ps.behind(j, r_ji):
                 # the ghost's state is for the other side: it mirrors i (numerics §8)
@@ -213,6 +222,7 @@ class DeltaPlusScheme:
                     grad_rho_i=self.ps.grad_rho[i],
                     with_shift=with_shift,
                     in_sf=self.ps.fs[i],
+                    interface=0,
                     drho_cont=0.0,
                     drho_diff=0.0,
                     sum_pgw=zero,
@@ -227,13 +237,15 @@ class DeltaPlusScheme:
                 )
                 self.grid.for_each_neighbour(i, xi, 4.0 * h * h, self.right_hand_side_pair, acc)
                 alpha_i, delta_i = self.damping.coefficients(xi, alpha, delta)  # numerics §6
-                use_difference = tic == 1 and p_i < 0.0 and acc.in_sf == 0
+                # the sum form across the interface: it conserves momentum pair by pair
+                # (numerics §13)
+                use_difference = tic == 1 and p_i < 0.0 and acc.in_sf == 0 and acc.interface == 0
                 grad_p = tic_pressure_gradient(p_i, acc.sum_pgw, acc.sum_gw, use_difference)
                 # max(p, 0) pairs (numerics §8): nothing pulls a stray particle, and no wall
                 # pulls water at the free surface or water that got into it
                 if acc.isolated == 1:
                     grad_p -= acc.tension_pgw + ti.min(p_i, 0.0) * acc.sum_gw
-                elif acc.in_sf == 1 or acc.in_wall == 1:
+                elif (acc.in_sf == 1 and ph == WATER) or acc.in_wall == 1:
                     grad_p -= acc.wall_tension + ti.min(p_i, 0.0) * acc.wall_dir
                 accel = g - grad_p / rho_i + alpha_i * h * c0 * rho0 / rho_i * acc.visc
                 self.ps.drho[i] = acc.drho_cont + delta_i * h * c0 * acc.drho_diff
@@ -243,6 +255,7 @@ class DeltaPlusScheme:
                     self.ps.shift[i] = shifting_limit(
                         -self.prm.shift_prefactor[None] * acc.shift_sum,
                         acc.in_sf,
+                        acc.interface == 1 and ph != WATER,
                         unit_normal(acc.wall_dir),
                         self.ps.normal[i],
                         self.ps.lam[i],

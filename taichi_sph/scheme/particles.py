@@ -71,7 +71,9 @@ class Particles:
         self.pid = ti.field(ti.i32, cap)  # original index, stable across reordering
         self.wall_normal = vec.field(shape=cap)  # ghost: unit vector toward its face's fluid side
         # derived each stage
-        self.p = ti.field(real, cap)
+        self.p = ti.field(real, cap)  # fluid: its pressure; ghost: the water state (numerics §8)
+        self.p_air = ti.field(real, cap)  # ghost: the air state, from the air only
+        self.rho_air = ti.field(real, cap)  # ghost: the density air sees (inverse EOS)
         self.L = mat.field(shape=cap)  # renormalisation matrix (numerics §2)
         self.grad_rho = vec.field(shape=cap)  # <grad rho>^L
         self.normal = vec.field(shape=cap)
@@ -113,6 +115,15 @@ class Particles:
         """A fluid particle at r_j - r_ji lies behind ghost j's plane, (r_i - r_j).n_j < 0: on a
         thin body's far face, or inside the wall (numerics §8)."""
         return r_ji.dot(self.wall_normal[j]) > 0.0  # r_ji = r_j - r_i
+
+    @ti.func
+    def ghost_state(self, j, phase_i):
+        """(p_j, rho_j) of ghost j as a particle of phase_i sees it: each phase reads the state
+        extrapolated from its own phase (numerics §8, §13)."""
+        p_j, rho_j = self.p[j], self.rho[j]
+        if phase_i != WATER:
+            p_j, rho_j = self.p_air[j], self.rho_air[j]
+        return p_j, rho_j
 
     def count(self) -> int:
         return int(self.n[None])

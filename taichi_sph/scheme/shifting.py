@@ -29,16 +29,21 @@ def shifting_weight(w_ij, prm: ti.template()):
 
 
 @ti.func
-def shifting_limit(dr, in_sf, n_wall, n, lam, fs, prm: ti.template()):
-    """Free-surface correction (I - n n) dr in S_F, no shift for splashes nor at contact lines
-    (S_F particles with wall ghosts in their support), then the cap."""
+def shifting_limit(dr, in_sf, light_at_interface, n_wall, n, lam, fs, prm: ti.template()):
+    """Free-surface correction (I - n n) dr in S_F, no shift for splashes, at contact lines
+    (S_F particles with wall ghosts in their support) nor for air with water in its support,
+    then the cap."""
     res = dr
     if in_sf == 1:
         res = dr - dr.dot(n) * n
     near_wall = n_wall.norm() > 0.0
     if near_wall and (prm.shift_away[None] == 0 or res.dot(n_wall) > 0.0):
         res = res - res.dot(n_wall) * n_wall  # tangential: no normal part; away: none inward
-    if (fs == 1 and lam < prm.lambda_splash[None]) or (in_sf == 1 and near_wall):
+    if (
+        (fs == 1 and lam < prm.lambda_splash[None])
+        or (in_sf == 1 and near_wall)
+        or light_at_interface
+    ):
         res = dr * 0.0
     norm = res.norm()
     cap = prm.shift_cap[None]

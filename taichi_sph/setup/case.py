@@ -18,6 +18,7 @@ from taichi_sph.flume import motion, paddle
 from taichi_sph.flume.damping import kinematic_viscosity, region_alpha
 from taichi_sph.scheme import eos
 from taichi_sph.scheme.particles import FLUID, WALL, WATER
+from taichi_sph.setup.air import AirRegion, air_region
 from taichi_sph.setup.config import ConfigError
 from taichi_sph.setup.walls import build_ghosts, lattice, split_box
 
@@ -104,6 +105,22 @@ class Case:
     domain_hi: np.ndarray
     counts: dict = field(default_factory=dict)
     c_interface: float | None = None  # c_{g-w} when water and air are both present [m/s]
+    air: AirRegion | None = None  # where and when air is seeded (numerics §13)
+
+    @property
+    def shift_prefactor(self) -> float:
+        """The shifting prefactor per step [m^2] (numerics §5, §13): CFL Ma h^2 is U h dt at
+        the water's acoustic step; with air the step is c_w / c_air shorter, and so is each
+        shift (a shift per step would diffuse the particles 14 times faster per second)."""
+        c_dt = max(self.c_max, self.c_interface or 0.0)
+        return self.scheme.shift_prefactor * self.phases[WATER].c0 / c_dt
+
+    def set_phases_present(self, present) -> None:
+        """c_max and c_{g-w} of the phases now in the flow (the air arrives at
+        air.start_time)."""
+        present = sorted(set(int(k) for k in present))
+        self.c_max = max(self.phases[k].c0 for k in present)
+        self.c_interface = interface_sound_speed(self.phases) if len(present) > 1 else None
 
     @property
     def dt_limits(self) -> dict:
@@ -133,7 +150,7 @@ def _initial_pressure(block, pts, rho0, g_abs, dim, dx):
         return np.zeros(len(pts))
     if kind == "hydrostatic":
         top = block["box"][2 * dim - 1] if block["surface"] is None else block["surface"]
-        return rho0 * g_abs * np.maximum(top - pts[:, dim - 1], 0.0)
+        return block["surface_pressure"] + rho0 * g_abs * np.maximum(top - pts[:, dim - 1], 0.0)
     lo, hi = split_box(block["box"], dim)  # rotating_square
     side = hi[0] - lo[0]
     omega = block["angular_velocity"]
@@ -527,9 +544,11 @@ def build(cfg: dict) -> Case:
     nf = int(np.count_nonzero(arrays["kind"] == FLUID))
     present = np.unique(arrays["phase"][:nf])
     c_max = max(phases[k].c0 for k in present)
+    pr = cfg["probes"]
+    level = depth if pr["still_water_level"] is None else pr["still_water_level"]
+    air = air_region(cfg, walls, dx, (lo, hi), level, through_walls)
     absorbers = [dict(r, alpha=region_alpha(r, dim, h, c_w)) for r in cfg["absorbers"]]
     scheme = _scheme(cfg, h, dx, u_ref / c_w)  # Ma = U_max / c_w (numerics §5), air or not
-    pr = cfg["probes"]
     return Case(
         name=cfg["case"]["name"],
         dim=dim,
@@ -550,11 +569,17 @@ def build(cfg: dict) -> Case:
         alpha_max=max([scheme.alpha] + [r["alpha"] for r in absorbers]),
         walls=walls,
         probes=pr,
-        still_water_level=depth if pr["still_water_level"] is None else pr["still_water_level"],
+        still_water_level=level,
         mid_span=fluid_mid_span(cfg),
         output=dict(cfg["output"]),
         runtime=dict(cfg["runtime"]),
         domain_lo=lo,
         domain_hi=hi,
-        counts={"fluid": nf, "ghost": len(ghosts[0]), "total": len(arrays["pos"])},
+        counts={
+            "fluid": nf,
+            "ghost": len(ghosts[0]),
+            "total": len(arrays["pos"]),
+            "air_capacity": air.capacity if air is not None else 0,
+        },
+        air=air,
     )
