@@ -107,7 +107,8 @@ def resolved_config(args) -> dict:
 
 
 RESUME_FREE_RUNTIME = ("arch", "threads", "escaped")  # where it runs; what leaves the domain
-BRANCH_FREE = ("scheme", "output", "runtime")  # what a branch may change: not the particles
+# what a branch may change: not the particles (air is seeded later, at air.start_time)
+BRANCH_FREE = ("scheme", "output", "runtime", "air")
 
 
 def _resume_differences(old: dict, new: dict, free=()) -> list[str]:
@@ -304,6 +305,16 @@ def _announce(cfg: dict, case, info: dict, started, branch, meta) -> None:
         f"c0 = {case.phases[0].c0:.4g} m/s",
         file=sys.stderr,
     )
+    air = case.air
+    if air is not None:
+        where = "window" if air.window else "domain"
+        print(
+            f"air ({where} {[round(float(v), 4) for v in air.lo]} -"
+            f" {[round(float(v), 4) for v in air.hi]},"
+            f" up to {air.capacity} particles, c0 = {case.phases[1].c0:.4g} m/s) from"
+            f" t = {air.start_time:g} s",
+            file=sys.stderr,
+        )
     if started is not None:
         print(
             f"warm start from {started['run']}/snapshots/{started['snapshot']} at "

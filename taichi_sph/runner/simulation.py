@@ -136,6 +136,8 @@ class Simulation:
             "t": s.t,
             "steps": s.steps,
             "acc_max": s.acc_max,
+            # False in a single-phase run: a branch of it that adds air seeds it at once
+            "air_seeded": s.case.air is not None and s.air_seeded,
             "next": self.next,
             "snapshots": self.snapshots,
             "wall_s": self.wall_before + time.perf_counter() - self._wall0,
@@ -179,12 +181,16 @@ class Simulation:
         s = self.solver
         wall0 = self._wall0 = time.perf_counter()
         beat = wall0
-        steps0 = s.steps
+        steps0, pstep0 = s.steps, s.particle_steps
         try:
             while s.t < end - 1e-12:
                 if stop:
                     self.checkpoint()  # at the step boundary: --resume goes on bit-identically
                     break
+                if s.air_due():  # numerics §13: the single-phase state is kept, then the air
+                    if s.steps > 0 and self.out_cfg["checkpoint_interval"] > 0:
+                        self.checkpoint()
+                    s.seed_air()
                 s.begin_step()
                 self._record()
                 s.finish_step()
@@ -208,6 +214,7 @@ class Simulation:
                 f.close()
         wall = time.perf_counter() - wall0
         steps = s.steps - steps0
+        particle_steps = s.particle_steps - pstep0
         self.progress.finish()
         return {
             "wall_s": wall,
@@ -216,5 +223,5 @@ class Simulation:
             "escaped": s.escaped,
             "run_steps": s.steps,
             "run_stepping_wall_s": self.wall_before + wall,
-            "particle_steps_per_s": steps * self.case.counts["total"] / wall if wall else 0.0,
+            "particle_steps_per_s": particle_steps / wall if wall else 0.0,
         }

@@ -13,6 +13,7 @@ import numpy as np
 import taichi as ti
 
 from taichi_sph.flume.damping import DampingRegions
+from taichi_sph.scheme.air_window import AirWindow
 from taichi_sph.scheme.boundary import GhostBoundary
 from taichi_sph.scheme.equations import DeltaPlusScheme
 from taichi_sph.scheme.free_surface import FreeSurface
@@ -21,7 +22,8 @@ from taichi_sph.scheme.neighbours import CellGrid
 from taichi_sph.scheme.parameters import SchemeParams
 from taichi_sph.scheme.particles import ESCAPED, FLUID, PERSISTENT, WALL_GEOMETRY, Particles
 from taichi_sph.scheme.shifting import Shifting
-from taichi_sph.setup.case import Case
+from taichi_sph.setup.air import seed
+from taichi_sph.setup.case import Case, through_walls
 
 
 class SimulationError(RuntimeError):
@@ -35,7 +37,8 @@ class Solver:
         self.case = case
         dim, sch = case.dim, case.scheme
         real = ti.f64 if precision == "f64" else ti.f32
-        capacity = int(math.ceil(case.counts["total"] * case.runtime["capacity_factor"]))
+        room = case.counts["total"] + case.counts.get("air_capacity", 0)  # the air to come
+        capacity = int(math.ceil(room * case.runtime["capacity_factor"]))
         self.ps = Particles(dim, capacity, real)
         self.ps.load(case.arrays)
         self.ps.set_phase_constants(case.phases)
@@ -48,7 +51,7 @@ class Solver:
             delta=sch.delta,
             alpha=sch.alpha,
             tic=sch.tic,
-            shift_prefactor=sch.shift_prefactor,
+            shift_prefactor=case.shift_prefactor,
             shift_R=sch.shift_R,
             shift_n=sch.shift_n,
             shift_cap=sch.shift_cap,
@@ -67,11 +70,15 @@ class Solver:
         self.free_surface = FreeSurface(self.ps, self.grid, self.prm)
         self.shifting = Shifting(self.ps)
         self.rk = RK4(self.ps)
+        air = case.air
+        self.air_window = AirWindow(self.ps, air.lo, air.hi) if air and air.window else None
+        self.air_seeded = air is None or not air.capacity
         self.remove_escaped = case.runtime["escaped"] == "remove"
         self.escaped = 0  # fluid particles removed so far (runtime.escaped = remove)
         self.events: list[str] = []  # messages for the log, taken by Simulation
         self.t = 0.0
         self.steps = 0
+        self.particle_steps = 0  # sum over steps of the particles stepped (air comes and goes)
         self.acc_max = 0.0
         self.dt = self.next_dt()
 
@@ -102,8 +109,33 @@ class Solver:
         self.scheme.renormalisation_pass()
         self.free_surface.scan()
 
+    def air_due(self) -> bool:
+        """The air is to be seeded now (air.start_time reached, not yet seeded)."""
+        return not self.air_seeded and self.t >= self.case.air.start_time - 1e-12
+
+    def seed_air(self) -> int:
+        """Seed the air region (setup.air) and go on with both phases; returns the count."""
+        state, n = seed(
+            self.case.air, self.ps.snapshot(PERSISTENT), self.case, self.t, through_walls
+        )
+        self.ps.load(state)
+        self._phases_changed(state)
+        self.air_seeded = True
+        self.events.append(
+            f"t = {self.t:.6g} s: {n} air particles seeded in the air region; two phases from"
+            f" here, dt {self.dt:.3g} -> {self.next_dt():.3g} s"
+        )
+        return n
+
+    def _phases_changed(self, state: dict) -> None:
+        fluid = state["kind"] == FLUID
+        self.case.set_phases_present(np.unique(state["phase"][fluid]))
+        self.prm.shift_prefactor[None] = self.case.shift_prefactor
+
     def begin_step(self) -> None:
         """Stage-1 evaluation at the current time (probes and snapshots read this state)."""
+        if self.air_window is not None and self.air_seeded:
+            self.air_window.remove_outside()
         self.dt = self.next_dt()
         every = self.case.runtime["reorder_every"]
         due = every > 0 and self.steps % every == 0
@@ -127,6 +159,7 @@ class Solver:
         self.acc_max = acc
         self.t = t + dt
         self.steps += 1
+        self.particle_steps += self.ps.count()
 
     def step(self) -> None:
         self.begin_step()
@@ -143,6 +176,9 @@ class Solver:
         self.ps.load(arrays)
         self.t, self.steps, self.acc_max = meta["t"], meta["steps"], meta["acc_max"]
         self.escaped = int(np.count_nonzero(arrays["kind"] == ESCAPED))
+        self._phases_changed(arrays)
+        if self.case.air is not None:  # a checkpoint of the single-phase part seeds at once
+            self.air_seeded = bool(meta.get("air_seeded", False))
 
     def _describe_bad(self, i: int, t: float) -> str:
         ps = self.ps

@@ -135,13 +135,15 @@ WALL = Section({
 FLUID = Section({
     "name": Key("fluid", "-", "block name", "str"),
     "box": Key(_REQUIRED, "m", "[x0, y0, x1, y1] filled with particles on the dx lattice", "box"),
-    "phase": Key("water", "-", "phase of the block (only water: the air phase is not yet runnable)", "str",
-                 choices=("water",)),
+    "phase": Key("water", "-", "phase of the block: water or air (numerics §13)", "str",
+                 choices=("water", "air")),
     "pressure": Key("hydrostatic", "-", "initial pressure: zero, hydrostatic below `surface`, or the"
                     " rotating-square series solution (numerics §11)", "str",
                     choices=("zero", "hydrostatic", "rotating_square")),
     "surface": Key(None, "m", "hydrostatic: free-surface level (default: top of the box)",
                    nullable=True),
+    "surface_pressure": Key(0.0, "Pa", "hydrostatic: pressure at `surface` (water under a"
+                            " column of air: the air's weight)"),
     "velocity": Key([0.0, 0.0], "m/s", "initial uniform velocity", "vector", length="dim"),
     "angular_velocity": Key(0.0, "rad/s", "initial rigid rotation about the box centre in the plane"
                             " of x and the vertical axis (counter-clockwise positive)"),
@@ -312,6 +314,18 @@ SCHEMA = Section({
         "focused": PADDLE_FOCUSED,
     }, "piston wave maker (numerics §9); python -m taichi_sph.wavemaker writes it to CSV"),
     "absorbers": ListOf(ABSORBER, "damping regions (numerics §6)"),
+    "air": Section({
+        "region": Key("none", "-", "where air is seeded: none (single phase), window (the `window`"
+                      " box) or domain (the whole tank above the water; the tank needs a lid)",
+                      "str", choices=("none", "window", "domain")),
+        "window": Key(None, "m", "window: [x0, y0, x1, y1] box of air; air leaving it is removed",
+                      "box", nullable=True),
+        "start_time": Key(0.0, "s", "the run is single phase up to this time, then checkpoints,"
+                          " seeds the air and goes on with both phases (numerics §13)", min=0.0),
+        "clearance": Key(0.8, "dx", "no air is seeded closer than this to water or a wall"
+                         " ghost (below 1: a site stays free where the water has moved off the"
+                         " lattice a little)", min=0.5, max=4.0),
+    }, "the air phase (numerics §13): seeded on the lattice in a region at start_time"),
     "probes": Section({
         "pressure": ListOf(PRESSURE_PROBE),
         "front": ListOf(FRONT_PROBE),
@@ -645,6 +659,19 @@ def _cross_checks(cfg: dict) -> None:
         names = [p["name"] for p in cfg["probes"][family]]
         if len(set(names)) != len(names):
             _fail(f"probes.{family}", names, "probe names must be unique")
+    air = cfg["air"]
+    if air["region"] == "window" and air["window"] is None:
+        _fail("air.window", None, "required for region window")
+    if air["region"] != "none" and air["start_time"] > cfg["case"]["end_time"]:
+        _fail(
+            "air.start_time",
+            air["start_time"],
+            f"must lie in [0, case.end_time = {cfg['case']['end_time']:g}]",
+        )
+    if air["region"] == "domain" and not any(
+        w["type"] == "tank" and w["lid"] for w in cfg["walls"]
+    ):
+        _fail("air.region", "domain", "needs a tank with a lid (walls[].lid: true)")
     wm = cfg["wavemaker"]
     for i, w in enumerate(cfg["walls"]):
         if w["motion"]["type"] == "wavemaker" and wm["source"] == "none":
