@@ -1,0 +1,255 @@
+"""The air phase (numerics §13): a two-layer tank, a box of air under a piston, air seeded at
+air.start_time (domain or window), and the air section's mistakes."""
+
+import glob
+import json
+import math
+import subprocess
+import sys
+
+import meshio
+import numpy as np
+import pytest
+import yaml
+
+from conftest import CONFIGS, run_case
+from taichi_sph.setup.config import ConfigError, resolve
+from validation.references import load_probe_csv
+
+RHO_W, RHO_A, G = 1000.0, 1.29, 9.81
+
+
+def last_snapshot(run):
+    return meshio.read(sorted(glob.glob(str(run / "snapshots/*.vtu")))[-1])
+
+
+# ---------------------------------------------------------------- two-layer hydrostatic tank
+H, TOP, DX = 0.5, 0.8, 0.5 / 20
+
+
+@pytest.fixture(scope="module")
+def layers(tmp_path_factory):
+    return run_case("hydrostatic_air", tmp_path_factory.mktemp("hydro_air"))
+
+
+def layer_state(run):
+    m = last_snapshot(run)
+    pd = m.point_data
+    fl = pd["kind"] == 0
+    x, p, ph = m.points[fl], pd["pressure"][fl], pd["phase"][fl]
+    return x, p, ph == 0, ph == 1, np.linalg.norm(pd["velocity"][fl], axis=1)
+
+
+def test_two_layers_keep_their_sides_and_their_mass(layers):
+    """After 2 s (t sqrt(g/H) = 8.9) no water particle is above the lowest air particle, no
+    particle has left the tank, and each phase's mass is what it was to round-off."""
+    x, _, water, air, _ = layer_state(layers)
+    assert x[water, 1].max() < x[air, 1].min()
+    assert x[:, 0].min() > 0 and x[:, 0].max() < 1 and x[:, 1].min() > 0 and x[:, 1].max() < TOP
+    d = load_probe_csv(layers / "probes/diagnostics.csv")
+    assert d["escaped"][-1] == 0 and d["air_removed"][-1] == 0
+    assert abs(d["air_mass"][-1] / d["air_mass"][0] - 1) < 1e-12
+    assert d["air_particles"][-1] == np.count_nonzero(air)
+
+
+def test_water_pressure_under_the_air(layers):
+    """Water: p = p_s + rho_w g (H - y), p_s the air column's weight. Bounded here at 2 % RMS
+    of rho_w g H; the issue's 1 % is the strict xfail below."""
+    x, p, water, _, _ = layer_state(layers)
+    ref = RHO_A * G * (TOP - H) + RHO_W * G * (H - x[water, 1])
+    rms = np.sqrt(np.mean((p[water] - ref) ** 2)) / (RHO_W * G * H)
+    assert rms < 0.02, rms
+
+
+MEASURED_LAYERS = (
+    "at H/dx = 20 after 2 s: water RMS 1.2 %, air +33 Pa (rising about 12 Pa/s), interface"
+    " 0.4 dx, max speed 0.046 m/s = 2.1 % sqrt(gH): docs/validation.md, two-layer tank"
+)
+
+
+@pytest.mark.xfail(strict=True, reason=MEASURED_LAYERS)
+def test_two_layer_tank_meets_the_issue_targets(layers):
+    """Water RMS < 1 % of rho_w g H, air within 2 Pa of rho_a g (H_top - y), the interface flat
+    within dx/2, max speed < 0.5 % sqrt(gH)."""
+    x, p, water, air, speed = layer_state(layers)
+    ref_w = RHO_A * G * (TOP - H) + RHO_W * G * (H - x[water, 1])
+    rms = np.sqrt(np.mean((p[water] - ref_w) ** 2)) / (RHO_W * G * H)
+    air_err = np.abs(p[air] - RHO_A * G * (TOP - x[air, 1])).max()
+    cols = np.round(x[water, 0] / DX - 0.5).astype(int)
+    tops = np.array([x[water][cols == c, 1].max() for c in np.unique(cols)])
+    assert rms < 0.01, rms
+    assert air_err < 2.0, air_err
+    assert tops.max() - tops.min() < 0.5 * DX, (tops.max() - tops.min()) / DX
+    assert speed.max() < 0.005 * math.sqrt(G * H), speed.max()
+
+
+# ---------------------------------------------------------------- air under a piston
+A, T, L, W = 0.06, 0.4, 0.4, 0.4  # configs/air_compression.yaml
+
+
+@pytest.fixture(scope="module")
+def compression(tmp_path_factory):
+    return run_case("air_compression", tmp_path_factory.mktemp("compression"))
+
+
+def compression_error(run) -> float:
+    """Largest |p / p_Tait - 1| while the piston takes the box from 90 % to 70 % of its volume;
+    p_Tait = B [(V0/V)^gamma - 1] plus the air's hydrostatics at the probe."""
+    d = load_probe_csv(run / "probes/pressure.csv")
+    t, p = d["time"], d["P"]
+    v = W * (L - A * (1 - np.cos(2 * math.pi * t / T))) / (W * L)
+    b = RHO_A * 340.0**2 / 1.4
+    theory = b * (v**-1.4 - 1) + RHO_A * G * (L - 0.1)
+    assert v.min() < 0.701
+    sel = v <= 0.9
+    return float(np.abs(p[sel] / theory[sel] - 1).max())
+
+
+def test_compressed_air_follows_its_tait_law(compression):
+    """Bounded at 3 % at H/dx = 32 (measured 2.5 %; 5.3 % at 16: first order, the wall
+    ghosts' velocity in continuity, docs/numerics.md §13); the issue's 2 % is the xfail."""
+    assert compression_error(compression) < 0.03
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="2.5 % at H/dx = 32, 5.3 % at 16 (first order): the "
+    "wall ghosts' velocity under-counts the volume rate, docs/numerics.md §13",
+)
+def test_compressed_air_within_two_percent(compression):
+    assert compression_error(compression) < 0.02
+
+
+# ---------------------------------------------------------------- seeding at air.start_time
+TANK = {
+    "case": {"name": "seed", "end_time": 0.35, "reference_depth": 0.2},
+    "resolution": {"h_over_dx": 8},
+    "fluid": [{"name": "water", "box": [0.0, 0.0, 0.4, 0.2]}],
+    "walls": [{"name": "tank", "type": "tank", "box": [0.0, 0.0, 0.4, 0.4], "lid": True}],
+    "air": {"region": "domain", "start_time": 0.3},
+    "probes": {"pressure": [{"name": "air", "position": [0.2, 0.3]}]},
+    "output": {"checkpoint_interval": 1.0, "diagnostics_interval": 0.01},
+    "runtime": {"threads": 1},
+}
+
+
+def simulate(cfg: dict, tmp_path, name: str, *extra):
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    cmd = [sys.executable, "-m", "taichi_sph.simulate", str(path), "--out", str(tmp_path / name)]
+    res = subprocess.run(cmd + list(extra), capture_output=True, text=True)
+    return res, tmp_path / name
+
+
+def test_air_is_seeded_at_start_time_after_a_checkpoint_and_survives_a_resume(tmp_path):
+    res, run = simulate(TANK, tmp_path, "domain")
+    assert res.returncode == 0, res.stderr
+    assert "air particles seeded" in res.stderr
+    d = load_probe_csv(run / "probes/diagnostics.csv")
+    before, after = d["time"] < 0.3, d["time"] > 0.31
+    assert np.all(d["air_particles"][before] == 0)
+    # the upper half of the tank on the 0.025 m lattice: 16 columns x 8 rows
+    assert np.all(d["air_particles"][after] == 128)
+    # seeded at 0 at the water's level plus the air's own hydrostatics; then the air takes
+    # the water's pressure error at the interface (a few Pa, as in the two-layer tank):
+    # bounded at 0.5 % of rho_w g H
+    p = load_probe_csv(run / "probes/pressure.csv")
+    late = p["time"] > 0.3
+    seeded = -RHO_A * G * 0.1
+    assert abs(p["air"][late][0] - seeded) < 0.05, p["air"][late][0]
+    assert np.all(np.abs(p["air"][late] - seeded) < 0.005 * RHO_W * G * 0.2), p["air"][late]
+    # the run checkpointed its single-phase state before seeding (and at its end)
+    ckpts = sorted(run.glob("checkpoints/ckpt_*.npz"))
+    assert len(ckpts) == 2
+    with np.load(ckpts[0]) as first, np.load(ckpts[1]) as last:
+        assert not np.any(first["phase"] == 1) and np.count_nonzero(last["phase"] == 1) == 128
+    # a resume after the seeding goes on with the same air, not seeded twice
+    res = subprocess.run(
+        [sys.executable, "-m", "taichi_sph.simulate", str(tmp_path / "domain.yaml"),
+         "--out", str(run), "--resume", "--end-time", "0.37"],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert res.returncode == 0, res.stderr
+    assert "air particles seeded" not in res.stderr
+    d = load_probe_csv(run / "probes/diagnostics.csv")
+    assert d["time"][-1] > 0.369 and d["air_particles"][-1] == 128
+
+
+def test_a_branch_adds_air_to_a_single_phase_precursor(tmp_path):
+    """--branch-from may add the air section: the branch seeds at its start and equals the
+    run that had the air from the beginning."""
+    single = {k: v for k, v in TANK.items() if k != "air"}
+    res, parent = simulate(dict(single, case=dict(TANK["case"], end_time=0.3)), tmp_path, "p")
+    assert res.returncode == 0, res.stderr
+    res, child = simulate(TANK, tmp_path, "child", "--branch-from", str(parent))
+    assert res.returncode == 0, res.stderr
+    info = json.loads((child / "run.json").read_text())
+    assert info["branched_from"]["changed"]["air.region"] == ["none", "domain"]
+    res, direct = simulate(TANK, tmp_path, "direct")
+    assert res.returncode == 0, res.stderr
+    a = load_probe_csv(direct / "probes/pressure.csv")
+    b = load_probe_csv(child / "probes/pressure.csv")
+    assert np.array_equal(a["time"][-5:], b["time"][-5:])
+    assert np.allclose(a["air"][-5:], b["air"][-5:], rtol=0, atol=1e-9)
+
+
+def test_air_that_leaves_the_window_is_removed_and_counted(tmp_path):
+    """A column of water collapses under a window of air: the air it pushes out of the window
+    is removed (air_removed), none is left outside, the water outside keeps its free surface."""
+    cfg = {
+        "case": {"name": "window", "end_time": 0.15, "reference_depth": 0.2},
+        "resolution": {"h_over_dx": 8},
+        "fluid": [{"name": "water", "box": [0.0, 0.0, 0.2, 0.2]}],
+        "walls": [{"name": "tank", "type": "tank", "box": [0.0, 0.0, 0.6, 0.4]}],
+        "air": {"region": "window", "window": [0.0, 0.0, 0.6, 0.25], "start_time": 0.0},
+        "output": {"diagnostics_interval": 0.01},
+        "runtime": {"threads": 1},
+    }
+    res, run = simulate(cfg, tmp_path, "window")
+    assert res.returncode == 0, res.stderr
+    d = load_probe_csv(run / "probes/diagnostics.csv")
+    seeded = d["air_particles"][1] + d["air_removed"][1]
+    assert np.all(d["air_particles"][1:] + d["air_removed"][1:] == seeded)
+    assert d["air_removed"][-1] > 0
+    m = last_snapshot(run)
+    air = (m.point_data["kind"] == 0) & (m.point_data["phase"] == 1)
+    assert np.all(m.points[air, 1] <= 0.25 + 1e-9)
+    assert abs(d["volume"][-1] / d["volume"][0] - 1) < 2e-3
+
+
+# ---------------------------------------------------------------- mistakes
+@pytest.mark.parametrize(
+    "air, words",
+    [
+        ({"region": "window", "window": [0, 0, 5, 5]}, ["air.window", "outside the domain"]),
+        ({"region": "window"}, ["air.window", "required"]),
+        ({"region": "domain", "start_time": 9.0}, ["air.start_time", "case.end_time"]),
+        ({"region": "cloud"}, ["air.region", "none, window, domain"]),
+        ({"region": "window", "window": [0.1, 0.1, 0.3, 0.3]}, ["air.window", "no room"]),
+    ],
+)
+def test_air_mistakes_name_the_key(tmp_path, air, words):
+    cfg = dict(TANK, air=air)
+    if air.get("window") == [0.1, 0.1, 0.3, 0.3]:  # a window filled by a solid body
+        cfg["walls"] = TANK["walls"] + [
+            {"name": "block", "type": "rectangle", "box": [0.05, 0.05, 0.35, 0.35]}
+        ]
+        cfg["probes"] = {}
+    res, _ = simulate(cfg, tmp_path, "bad")
+    assert res.returncode == 2, res.stderr
+    line = res.stderr.strip().splitlines()[-1]
+    assert "Traceback" not in res.stderr
+    for w in words:
+        assert w in line, line
+
+
+def test_domain_air_needs_a_lid_and_phases_are_water_or_air():
+    with pytest.raises(ConfigError, match="air.region.*lid"):
+        resolve(dict(TANK, walls=[{"type": "tank", "box": [0, 0, 0.4, 0.4]}]))
+    with pytest.raises(ConfigError, match=r"fluid\[0\].phase"):
+        resolve(dict(TANK, fluid=[{"box": [0, 0, 0.4, 0.2], "phase": "oil"}]))
+
+
+def test_shipped_air_cases_resolve():
+    for name in ("hydrostatic_air", "air_compression"):
+        resolve(yaml.safe_load((CONFIGS / f"{name}.yaml").read_text()))
