@@ -253,3 +253,24 @@ def test_domain_air_needs_a_lid_and_phases_are_water_or_air():
 def test_shipped_air_cases_resolve():
     for name in ("hydrostatic_air", "air_compression"):
         resolve(yaml.safe_load((CONFIGS / f"{name}.yaml").read_text()))
+
+
+def test_diagnostics_rows_have_every_column_with_or_without_fluid():
+    """A run whose fluid has all left the domain wrote a diagnostics row one column short."""
+    from taichi_sph.output.probes import air_diagnostics, diagnostic_columns, diagnostics
+
+    def state(kind):
+        n = len(kind)
+        return {
+            "pos": np.random.default_rng(0).random((n, 2)),
+            "vel": np.zeros((n, 2)),
+            "rho": np.full(n, 1000.0),
+            "mass": np.full(n, 1.0),
+            "kind": np.asarray(kind),
+            "phase": np.array([0, 0, 1, 1][:n]),
+            "fs": np.zeros(n, int),
+        }
+
+    for kind in ([0, 0, 0, 0], [2, 2, 2, 2]):
+        row = diagnostics(state(kind), 0.0) + [0] + air_diagnostics(state(kind))
+        assert len(row) == len(diagnostic_columns(2)), kind
