@@ -388,3 +388,51 @@ def test_render_writes_no_carriage_returns_into_a_log(tmp_path):
     )
     assert r.returncode == 0, r.stderr
     assert "\r" not in r.stdout + r.stderr and "wrote 2 frames" in r.stdout
+
+
+def test_air_is_faint_with_the_interface_drawn_or_hidden(tmp_path):
+    """Air above y = 0.3 m: its particles are paler than the water's, a dark line marks the
+    interface, and --hide-air leaves the air out."""
+    import imageio.v2 as imageio
+
+    from viewer.render import main
+
+    run = hydrostatic_run(tmp_path, frames=1)
+    snap = tmp_path / "snapshots" / "snap_00000.vtu"
+    import meshio
+
+    m = meshio.read(snap)
+    y, kind = m.points[:, 1], m.point_data["kind"]
+    fields = {
+        "pos": m.points[:, :2],
+        "vel": np.zeros((len(y), 2)),
+        "p": np.where(y > 0.3, 0.0, 1000 * 9.81 * (0.3 - y)) * (kind == 0),
+        "rho": np.where(y > 0.3, 1.29, 1000.0),
+        "phase": ((y > 0.3) & (kind == 0)).astype(int),
+        "kind": kind,
+        "fs": np.zeros(len(y), int),
+        "pid": np.arange(len(y)),
+    }
+    write_vtu(snap, fields, 2)
+    rows = {}
+    for name, extra in (("shown", []), ("hidden", ["--hide-air"])):
+        out = tmp_path / name
+        args = [str(run), "--size", "640x400", "--window", "0,1,-0.1,0.6", "--view", "particles"]
+        assert main(args + ["--backend", "matplotlib", "--out", str(out)] + extra) == 0
+        img = imageio.imread(sorted(out.glob("*.png"))[0])[:, :, :3].astype(float)
+        band = img[:, 150:400]
+        rows[name] = band.mean(axis=1)  # mean colour of each image row
+    # image rows: y = 0.6 at the top, -0.1 at the bottom of the axes
+    shown, hidden = rows["shown"], rows["hidden"]
+    sat = shown.max(axis=1) - shown.min(axis=1)
+    water, air = sat[250:300].mean(), sat[120:160].mean()
+    assert water > 100 and 10 < air < 0.7 * water, (water, air)
+    assert np.all(hidden[120:160].min(axis=1) > 240), "air drawn with --hide-air"
+    # the interface: one line at y = 0.3 m, none along the air's or the water's free edges
+    from viewer.render import Frame
+    from viewer.rundir import RunDir
+
+    frame = Frame(RunDir(run).read(snap), 0.0, "pressure", "particles", DX, (0, 1, -0.1, 0.6),
+                  False, None)  # fmt: skip
+    ys = np.concatenate([line[:, 1] for line in frame.interface])
+    assert len(ys) and np.all(np.abs(ys - 0.3) < DX), ys

@@ -2,7 +2,9 @@
 
 One PNG per snapshot: a contour view (particles interpolated to a grid, filled contours and
 iso-lines) or a particle view, with a colour bar in units, the time, and the walls (tank, piston,
-deck: the wall-ghost particles) drawn in grey. The colour range is fixed across frames (given
+deck: the wall-ghost particles) drawn in grey. Air is drawn faintly in the same colours (the
+pressure of an air pocket reads off the same bar; --hide-air leaves it out) and the water-air
+interface as a black line. The colour range is fixed across frames (given
 with --range, or the percentiles of every frame drawn); the paper's suction views start at -1000 Pa:
 `--range=-1000,auto` (or -800 for its Fig. 21; the `=` keeps the minus sign from
 reading as an option).
@@ -33,6 +35,7 @@ LABELS = {
     "density": "density",
     "phase": "phase (0 water, 1 air)",
 }
+AIR_ALPHA = 0.35  # air drawn faintly over the same colour scale (its pressure in a pocket)
 
 
 def parse_pair(text: str | None, what: str, n: int = 2, allow_auto: bool = False):
@@ -96,6 +99,14 @@ class Frame:
         self.walls = pts[(kind == 1) & near]
         self.points = pts[fluid]
         self.window = window
+        # air is drawn faintly, water in full; the interface is the grid's phase fraction 1/2
+        phase = snap["phase"][fluid] if "phase" in snap else np.zeros(len(self.points), int)
+        self.air = phase == 1
+        self.interface = []  # polylines [(k, 2)] where water meets air
+        if self.air.any() and (~self.air).any():
+            s_if = spacing or max(0.5 * dx, (window[1] - window[0]) / (0.8 * pixels))
+            X, Y, F, _ = to_grid(self.points, self.air.astype(float), dx, window, s_if)
+            self.interface = interface_lines(X, Y, F[..., 0])
         if view == "particles":
             if field == "vorticity":
                 raise ViewerError(
@@ -123,6 +134,15 @@ class Frame:
         return float(np.percentile(v, 1)), float(np.percentile(v, 99))
 
 
+def interface_lines(X, Y, air_fraction) -> list:
+    """Polylines where the interpolated air fraction is 1/2, only between wet grid nodes (the
+    air's and the water's free edges are not an interface)."""
+    import contourpy
+
+    gen = contourpy.contour_generator(X, Y, np.ma.masked_invalid(air_fraction))
+    return [line for line in gen.lines(0.5) if len(line) > 1]
+
+
 # ---------------------------------------------------------------------------- matplotlib
 def draw_matplotlib(
     frame: Frame, path: Path, size, vrange, title: str, vertical: str = "y"
@@ -148,17 +168,19 @@ def draw_matplotlib(
     vmin, vmax = vrange
     cmap = plt.get_cmap("jet")
     if frame.view == "particles":
-        art = ax.scatter(
-            frame.points[:, 0],
-            frame.points[:, 1],
-            c=frame.values,
-            s=marker,
-            marker="s",
-            linewidths=0,
-            cmap=cmap,
-            vmin=vmin,
-            vmax=vmax,
-        )
+        for part, alpha in ((frame.air, AIR_ALPHA), (~frame.air, 1.0)):  # art: the water's
+            art = ax.scatter(
+                frame.points[part, 0],
+                frame.points[part, 1],
+                c=frame.values[part],
+                s=marker,
+                marker="s",
+                linewidths=0,
+                cmap=cmap,
+                vmin=vmin,
+                vmax=vmax,
+                alpha=alpha,
+            )
     else:
         X, Y, F = frame.grid
         levels = np.linspace(vmin, vmax, 25)
@@ -166,6 +188,8 @@ def draw_matplotlib(
         art = ax.contourf(X, Y, Fc, levels=levels, cmap=cmap, extend="neither")
         if np.isfinite(F).sum() > 4 and vmax > vmin:
             ax.contour(X, Y, Fc, levels=levels[::3], colors="k", linewidths=0.3)
+    for line in frame.interface:
+        ax.plot(line[:, 0], line[:, 1], color="k", linewidth=1.0)
     if len(frame.walls):
         ax.scatter(
             frame.walls[:, 0], frame.walls[:, 1], s=marker, marker="s", c="0.55", linewidths=0
@@ -213,19 +237,23 @@ class PyvistaRenderer:
             n_labels=5,
         )
         if frame.view == "particles":
-            pts = np.column_stack([frame.points, np.zeros(len(frame.points))])
-            cloud = pv.PolyData(pts)
-            cloud["v"] = frame.values
-            pl.add_mesh(
-                cloud,
-                scalars="v",
-                cmap="jet",
-                clim=vrange,
-                point_size=px,
-                style="points",
-                render_points_as_spheres=False,
-                scalar_bar_args=bar,
-            )
+            for part, opacity in ((~frame.air, 1.0), (frame.air, AIR_ALPHA)):
+                if not part.any():
+                    continue
+                pts = np.column_stack([frame.points[part], np.zeros(int(part.sum()))])
+                cloud = pv.PolyData(pts)
+                cloud["v"] = frame.values[part]
+                pl.add_mesh(
+                    cloud,
+                    scalars="v",
+                    cmap="jet",
+                    clim=vrange,
+                    point_size=px,
+                    style="points",
+                    render_points_as_spheres=False,
+                    scalar_bar_args=bar,
+                    opacity=opacity,
+                )
         else:
             X, Y, F = frame.grid
             s = X[0, 1] - X[0, 0]
@@ -249,6 +277,9 @@ class PyvistaRenderer:
             lines = img.contour(np.linspace(*vrange, 9)[1:-1], scalars="c")
             if lines.n_points:
                 pl.add_mesh(lines, color="black", line_width=1)
+        for line in frame.interface:
+            pts = np.column_stack([line, np.full(len(line), 0.01)])
+            pl.add_mesh(pv.lines_from_points(pts), color="black", line_width=2)
         if len(frame.walls):
             wp = pv.PolyData(np.column_stack([frame.walls, np.zeros(len(frame.walls))]))
             pl.add_mesh(wp, color="grey", point_size=px, style="points")
