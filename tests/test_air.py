@@ -274,3 +274,18 @@ def test_diagnostics_rows_have_every_column_with_or_without_fluid():
     for kind in ([0, 0, 0, 0], [2, 2, 2, 2]):
         row = diagnostics(state(kind), 0.0) + [0] + air_diagnostics(state(kind))
         assert len(row) == len(diagnostic_columns(2)), kind
+
+
+def test_progress_counts_the_particles_seeded_during_a_run():
+    """The progress line showed the particle count of the start after air was seeded, and its
+    particle-steps/s with it."""
+    import io
+
+    from taichi_sph.runner.progress import Progress
+
+    out = io.StringIO()
+    prog = Progress(1.0, 100, interval=0.0, stream=out)
+    prog.update(0.0, 0, 1e-3, 100, 0)
+    prog.update(0.5, 10, 1e-3, 300, 10 * 300)
+    assert "300 particles" in out.getvalue()
+    assert prog.rate > 0 and prog.last_work == 3000

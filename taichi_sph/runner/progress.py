@@ -26,15 +26,23 @@ class Progress:
         self.t0 = None
         self.rate = 0.0
 
-    def update(self, t: float, steps: int, dt: float) -> None:
+    def update(
+        self, t: float, steps: int, dt: float, particles: int | None = None, work=None
+    ) -> None:
+        """`particles`: the count now (air is seeded during a run); `work`: particle-steps so
+        far (default: steps times the count)."""
         now = time.perf_counter()
+        if particles is not None:
+            self.n = particles
+        work = steps * self.n if work is None else work
         if self.last_steps is None:
-            self.last_steps, self.t0, self.t_last = steps, t, t
+            self.last_steps, self.t0, self.t_last, self.last_work = steps, t, t, work
             self.last = now
             return
         if now - self.last < self.interval:
             return
-        self.rate = (steps - self.last_steps) * self.n / (now - self.last)
+        self.rate = (work - self.last_work) / (now - self.last)
+        self.last_work = work
         sim_rate = (t - self.t_last) / (now - self.last)
         eta = (self.end - t) / sim_rate if sim_rate > 0 else float("inf")
         self.last, self.last_steps, self.t_last = now, steps, t

@@ -201,7 +201,7 @@ class Simulation:
                 if s.events:
                     self.progress.message(s.events)
                     s.events.clear()
-                self.progress.update(s.t, s.steps, s.dt)
+                self.progress.update(s.t, s.steps, s.dt, s.n_particles, s.particle_steps)
                 if self.live is not None and s.steps % 10 == 0:
                     self.live.update(s.t, s.steps)
                 if heartbeat is not None and time.perf_counter() - beat > HEARTBEAT_S:

@@ -79,6 +79,7 @@ class Solver:
         self.t = 0.0
         self.steps = 0
         self.particle_steps = 0  # sum over steps of the particles stepped (air comes and goes)
+        self.n_particles = self.ps.count()  # changes only when particles are loaded
         self.acc_max = 0.0
         self.dt = self.next_dt()
 
@@ -119,6 +120,7 @@ class Solver:
             self.case.air, self.ps.snapshot(PERSISTENT), self.case, self.t, through_walls
         )
         self.ps.load(state)
+        self.n_particles = len(state["pos"])
         self._phases_changed(state)
         self.air_seeded = True
         self.events.append(
@@ -159,7 +161,7 @@ class Solver:
         self.acc_max = acc
         self.t = t + dt
         self.steps += 1
-        self.particle_steps += self.ps.count()
+        self.particle_steps += self.n_particles
 
     def step(self) -> None:
         self.begin_step()
@@ -174,6 +176,7 @@ class Solver:
             if name not in arrays:
                 arrays[name] = self.case.arrays[name][arrays["pid"]]
         self.ps.load(arrays)
+        self.n_particles = len(arrays["pos"])
         self.t, self.steps, self.acc_max = meta["t"], meta["steps"], meta["acc_max"]
         self.escaped = int(np.count_nonzero(arrays["kind"] == ESCAPED))
         self._phases_changed(arrays)
