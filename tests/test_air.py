@@ -289,3 +289,22 @@ def test_progress_counts_the_particles_seeded_during_a_run():
     prog.update(0.5, 10, 1e-3, 300, 10 * 300)
     assert "300 particles" in out.getvalue()
     assert prog.rate > 0 and prog.last_work == 3000
+
+
+def test_a_branch_of_a_run_with_fewer_probe_columns_keeps_its_csv_aligned(tmp_path):
+    """A run branched from one written before the air columns existed appended rows four values
+    longer than the header; the file is now rewritten under the new header (old rows nan)."""
+    from taichi_sph.output.rundir import read_csv
+    from taichi_sph.output.writers import ProbeCSV
+
+    path = tmp_path / "diagnostics.csv"
+    old = ProbeCSV(path, ["volume", "escaped"], ["m^3/m", "-"])
+    old.write(0.0, [1.0, 0])
+    old.close()
+    new = ProbeCSV(path, ["volume", "escaped", "air_particles"], ["m^3/m", "-", "-"])
+    new.write(0.1, [1.0, 0, 12])
+    new.close()
+    d = read_csv(path)
+    assert list(d) == ["time", "volume", "escaped", "air_particles"]
+    assert np.isnan(d["air_particles"][0]) and d["air_particles"][1] == 12
+    assert path.read_text().splitlines()[0].endswith("m^3/m, -, -")

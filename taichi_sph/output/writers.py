@@ -57,6 +57,8 @@ class ProbeCSV:
         self.columns = ["time"] + list(columns)
         units = ["s"] + list(units if units is not None else ["-"] * len(columns))
         new = not path.exists() or path.stat().st_size == 0
+        if not new:
+            _widen(path, self.columns, units)
         self._fh = open(path, "a", buffering=1)
         if new:
             self._fh.write(f"{UNITS_PREFIX} {', '.join(units)}\n")
@@ -68,6 +70,25 @@ class ProbeCSV:
 
     def close(self) -> None:
         self._fh.close()
+
+
+def _widen(path: Path, columns: list[str], units: list[str]) -> None:
+    """A run resumed or branched from one that wrote other columns (an older version, or one
+    without air): rewrite the file under the new header, the old rows' missing values nan, so
+    the rows appended next line up with it."""
+    lines = path.read_text().splitlines()
+    n_head = 0
+    while n_head < len(lines) and lines[n_head].startswith("#"):
+        n_head += 1
+    if n_head >= len(lines) or lines[n_head].split(",") == columns:
+        return
+    old = lines[n_head].split(",")
+    rows = []
+    for line in lines[n_head + 1 :]:
+        cells = dict(zip(old, line.split(",")))
+        rows.append(",".join(cells.get(c, "nan") for c in columns))
+    text = [f"{UNITS_PREFIX} {', '.join(units)}", ",".join(columns), *rows]
+    atomic_write_text(path, "\n".join(text) + "\n")
 
 
 def truncate_csv(path: Path, t_keep: float) -> None:
