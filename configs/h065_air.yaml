@@ -9,7 +9,10 @@ extends: h065.yaml
 case:
   name: h065_air
   description: h065 with air around the deck from 18.2 s (the slam is at about 18.46 s)
+  end_time: 19.6            # s: through the suction stage (the air's steps cost 14 times more)
 air:
   region: window
   window: [12.2, 0.5, 13.8, 1.1]   # m: 0.56 m ahead of the deck's front face to 0.54 m behind it
   start_time: 18.2                 # s: before the crest reaches the deck
+output:
+  probe_interval: 0.001     # s: the compression and re-impact peaks are ~36 ms apart

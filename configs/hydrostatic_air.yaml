@@ -10,6 +10,9 @@ resolution:
   h_over_dx: 20
 physics:
   gravity: [0.0, -9.81]
+scheme:
+  interface_pressure: density_weighted   # still water: the default sum form lifts the air
+                                         # by ~270 Pa (numerics §13)
 fluid:
   - name: water
     box: [0.0, 0.0, 1.0, 0.5]

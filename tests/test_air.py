@@ -308,3 +308,38 @@ def test_a_branch_of_a_run_with_fewer_probe_columns_keeps_its_csv_aligned(tmp_pa
     assert list(d) == ["time", "volume", "escaped", "air_particles"]
     assert np.isnan(d["air_particles"][0]) and d["air_particles"][1] == 12
     assert path.read_text().splitlines()[0].endswith("m^3/m, -, -")
+
+
+# ---------------------------------------------------------------- a violent flow
+def test_a_dam_break_in_air_stays_stable_and_the_phases_apart(tmp_path):
+    """A 0.3 m column collapsing in a closed tank of air (tests/cases/dambreak_air_small.yaml,
+    H/dx = 15, 0.4 s): water no faster than 1.5 times the Ritter front speed 2 sqrt(gH), air
+    no faster than 4 times it (air squeezed out under the front is fast: measured 6.9 m/s
+    once; with the density-weighted pair pressure the air passed 26 m/s by 0.17 s and the run
+    blew up), both masses kept, and few interior water particles (not free-surface) with a
+    majority of air among their neighbours: 2 of 157 measured, bounded at 2 % (one particle
+    is 0.6 % of this small column)."""
+    from scipy.spatial import cKDTree
+
+    from conftest import ROOT
+
+    out = tmp_path / "db"
+    case = ROOT / "tests/cases/dambreak_air_small.yaml"
+    cmd = [sys.executable, "-m", "taichi_sph.simulate", str(case), "--out", str(out),
+           "--end-time", "0.4", "--quiet"]  # fmt: skip
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    d = load_probe_csv(out / "probes/diagnostics.csv")
+    ritter = 2 * math.sqrt(G * 0.3)
+    assert d["max_speed"].max() < 1.5 * ritter and d["air_max_speed"].max() < 4 * ritter
+    assert abs(d["air_mass"][-1] / d["air_mass"][0] - 1) < 1e-12 and d["escaped"][-1] == 0
+    m = last_snapshot(out)
+    fl = m.point_data["kind"] == 0
+    x, ph, fs = m.points[fl, :2], m.point_data["phase"][fl], m.point_data["free_surface"][fl]
+    tree = cKDTree(x)
+    interior = np.nonzero((ph == 0) & (fs == 0))[0]
+    mixed = 0
+    for i in interior:
+        nb = tree.query_ball_point(x[i], 2 * 0.02 * 2)  # the support, 2h = 4 dx
+        mixed += np.mean(ph[nb] == 1) > 0.5
+    assert mixed < 0.02 * len(interior), (mixed, len(interior))

@@ -173,8 +173,8 @@ class DeltaPlusScheme:
         p_j = self.ps.p[j]
         if kind == OTHER_PHASE:
             acc.interface = 1
-            # p_i + p_j -> 2 p_ij across the interface (numerics §13)
-            p_j = 2.0 * interface_pressure(acc.p_i, acc.rho_i, p_j, rho_j) - acc.p_i
+            if self.prm.interface_weighted[None] == 1:  # p_i + p_j -> 2 p_ij (numerics §13)
+                p_j = 2.0 * interface_pressure(acc.p_i, acc.rho_i, p_j, rho_j) - acc.p_i
         if kind == GHOST:
             p_j, _ = self.ps.ghost_state(j, acc.phase)
             acc.wall_dir += gw * v_j

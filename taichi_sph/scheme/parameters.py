@@ -23,6 +23,7 @@ class SchemeParams:
         self.isolated_count = f(ti.i32)
         self.eos_floor = f()
         self.shift_away = f(ti.i32)
+        self.interface_weighted = f(ti.i32)  # numerics §13
 
     def set(
         self,
@@ -45,6 +46,7 @@ class SchemeParams:
         isolated_fraction=0.25,
         eos_floor=1e-6,
         shift_at_walls="tangential",
+        interface_pressure="sum",
     ) -> None:
         self.dx[None], self.h[None] = dx, h
         self.a_d[None] = K.normalisation(dim, h)
@@ -60,4 +62,5 @@ class SchemeParams:
         self.half_support_sum[None] = K.half_support_sum(dim, dx, h)
         self.eos_floor[None] = eos_floor
         self.shift_away[None] = int(shift_at_walls == "away")
+        self.interface_weighted[None] = int(interface_pressure == "density_weighted")
         self.isolated_count[None] = int(math.ceil(isolated_fraction * K.support_count(dim, dx, h)))

@@ -59,6 +59,7 @@ class Scheme:
     isolated_fraction: float
     eos_floor: float
     shift_at_walls: str
+    interface_pressure: str = "sum"  # numerics §13
 
 
 @dataclass
@@ -357,6 +358,7 @@ def _scheme(cfg: dict, h: float, dx: float, mach: float) -> Scheme:
         isolated_fraction=s["isolated_fraction"],
         eos_floor=s["eos_floor"],
         shift_at_walls=s["shift_at_walls"],
+        interface_pressure=s["interface_pressure"],
     )
 
 

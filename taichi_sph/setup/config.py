@@ -285,6 +285,10 @@ SCHEMA = Section({
         "shift_at_walls": Key("tangential", "-", "next to a wall: tangential = the wall-normal"
                               " part of a shift is removed; away = only its part into the wall"
                               " (numerics §5)", "str", choices=("tangential", "away")),
+        "interface_pressure": Key("sum", "-", "pressure of a water-air pair: sum = p_i + p_j (stable;"
+                                  " the air feels the water's interface pressure), density_weighted"
+                                  " = Hu & Adams 2006 (hydrostatics right; unstable in a dam break),"
+                                  " numerics §13", "str", choices=("sum", "density_weighted")),
         "lambda_surface": Key(0.2, "-", "lambda <= this: free surface (numerics §4)", min=0.0, max=1.0),
         "lambda_interior": Key(0.75, "-", "lambda > this: interior", min=0.0, max=1.5),
         "lambda_splash": Key(0.4, "-", "lambda < this: splash particle, not shifted", min=0.0,

@@ -1,0 +1,13 @@
+# Dam break against a vertical wall with the air around it (Buchner 2002 had air; numerics §13):
+# dambreak_buchner.yaml plus air in the lower 2 H of the tank from the start. Reproduces the
+# experiment's P1 and P2 with the air the water displaces and traps; compared side by side with
+# the single-phase run (validation/results/dambreak_air_h40.md). The air sets dt (c_air =
+# 340 m/s): about 14 times the single-phase steps, with 4 times the particles.
+extends: dambreak_buchner.yaml
+case:
+  name: dambreak_buchner_air
+  description: Buchner's dam break with air up to 1.2 m (2 H); above it the water's free surface
+air:
+  region: window
+  window: [0.0, 0.0, 3.2196, 1.2]   # m: the tank's lower 2 H (the run-up jet rises above it)
+  start_time: 0.0
