@@ -121,11 +121,51 @@ def analyse(
     out["free-surface particles under deck (max)"] = (
         int(r["under_deck_surface"][stage].max()) if stage.any() else 0
     )
+    out.update(impact_figures(p, t_imp))
+    d = load_probe_csv(run / "probes/diagnostics.csv")
+    if "air_particles" in d and d["air_particles"].max() > 0:
+        out["air particles (max)"] = int(d["air_particles"].max())
+        out["air removed (end)"] = int(d["air_removed"][-1])
     info = json.loads((run / "run.json").read_text())
     out["wall time [s]"] = run_wall_s(info.get("summary", {}))
     start = info.get("started_from")
     out["from [s]"] = start["t"] if start else 0.0  # a warm start: the flume run's time before
     out["particles"] = info.get("particles", {}).get("total")
+    return out
+
+
+def impact_figures(p: dict, t_imp: float, contact_pa: float = 200.0) -> dict:
+    """The two-phase impact's figures of FP1 and BP1 from the raw probes (issue 24): FP1's two
+    largest maxima within 60 ms of first contact (compression peak and re-impact; separated by
+    at least 5 ms, each a peak standing 10 % of the larger above its surroundings), its RMS above
+    50 Hz over the 0.1 s after contact (acoustic ringing), BP1's raw minimum after the impact
+    (spikes a 20 ms filter hides)."""
+    from scipy.signal import butter, find_peaks, sosfiltfilt
+
+    tp, fp1 = p["time"], p["FP1"]
+    dt = float(np.median(np.diff(tp)))
+    out = {"probe interval [s]": dt}
+    touch = np.nonzero((tp >= t_imp - 0.1) & (fp1 > contact_pa))[0]
+    if not len(touch):
+        return out
+    t0 = float(tp[touch[0]])
+    out["FP1 first contact [s]"] = t0
+    win = (tp >= t0) & (tp <= t0 + 0.06)
+    seg = fp1[win]
+    peaks, _ = find_peaks(seg, distance=max(1, int(round(0.005 / dt))), prominence=0.1 * seg.max())
+    top = sorted(peaks, key=lambda k: seg[k], reverse=True)[:2]
+    out["FP1 peaks within 60 ms [Pa]"] = " / ".join(f"{seg[k]:.0f}" for k in sorted(top))
+    out["FP1 peak times - contact [ms]"] = " / ".join(
+        f"{1e3 * (tp[win][k] - t0):.0f}" for k in sorted(top)
+    )
+    out["FP1 two peaks > 50 %"] = len(top) == 2 and seg[top[1]] > 0.5 * seg[top[0]]
+    ring = (tp >= t0) & (tp <= t0 + 0.1)
+    if 0.5 / dt > 50.0 and ring.sum() > 20:  # Nyquist above 50 Hz
+        sos = butter(4, 50.0, btype="highpass", fs=1.0 / dt, output="sos")
+        hf = sosfiltfilt(sos, fp1)[ring]
+        out["FP1 RMS > 50 Hz, 0.1 s [Pa]"] = float(np.sqrt(np.mean(hf**2)))
+    after = tp > t_imp
+    out["BP1 min raw [Pa]"] = float(p["BP1"][after].min()) if after.any() else float("nan")
     return out
 
 
