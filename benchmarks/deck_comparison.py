@@ -122,9 +122,10 @@ def analyse(
         int(r["under_deck_surface"][stage].max()) if stage.any() else 0
     )
     out.update(impact_figures(p, t_imp))
-    d = load_probe_csv(run / "probes/diagnostics.csv")
-    if "air_particles" in d and d["air_particles"].max() > 0:
-        out["air particles (max)"] = int(d["air_particles"].max())
+    diag = run / "probes/diagnostics.csv"
+    d = load_probe_csv(diag) if diag.is_file() else {}
+    if "air_particles" in d and np.nanmax(d["air_particles"]) > 0:
+        out["air particles (max)"] = int(np.nanmax(d["air_particles"]))
         out["air removed (end)"] = int(d["air_removed"][-1])
     info = json.loads((run / "run.json").read_text())
     out["wall time [s]"] = run_wall_s(info.get("summary", {}))
@@ -142,9 +143,13 @@ def impact_figures(p: dict, t_imp: float, contact_pa: float = 200.0) -> dict:
     (spikes a 20 ms filter hides)."""
     from scipy.signal import butter, find_peaks, sosfiltfilt
 
-    tp, fp1 = p["time"], p["FP1"]
-    dt = float(np.median(np.diff(tp)))
-    out = {"probe interval [s]": dt}
+    near = p["time"] >= t_imp - 0.2  # a branched run samples faster from its branch on
+    tp = p["time"][near]
+    dt = float(np.median(np.diff(tp))) if len(tp) > 1 else float("nan")
+    out = {"probe interval at the slam [s]": dt}
+    if "FP1" not in p or "BP1" not in p or len(tp) < 20:
+        return out
+    fp1, bp1 = p["FP1"][near], p["BP1"][near]
     touch = np.nonzero((tp >= t_imp - 0.1) & (fp1 > contact_pa))[0]
     if not len(touch):
         return out
@@ -165,7 +170,7 @@ def impact_figures(p: dict, t_imp: float, contact_pa: float = 200.0) -> dict:
         hf = sosfiltfilt(sos, fp1)[ring]
         out["FP1 RMS > 50 Hz, 0.1 s [Pa]"] = float(np.sqrt(np.mean(hf**2)))
     after = tp > t_imp
-    out["BP1 min raw [Pa]"] = float(p["BP1"][after].min()) if after.any() else float("nan")
+    out["BP1 min raw [Pa]"] = float(bp1[after].min()) if after.any() else float("nan")
     return out
 
 
@@ -353,12 +358,12 @@ def main(argv=None) -> int:
         results[name] = analyse(run, args.filter, args.impact_load, args.slam_near)
     if not results:
         return 1
-    keys = list(next(iter(results.values())))
+    keys = list(dict.fromkeys(k for r in results.values() for k in r))  # every run's figures
     rows = ["| figure | " + " | ".join(results) + " |", "|---|" + "---|" * len(results)]
     for k in keys:
         cells = []
         for n, r in results.items():
-            val = r[k]
+            val = r.get(k, "-")
             ref = PAPER.get(n.split(":")[0], {}).get(k) if ":" not in n else None
             txt = f"{val:.4g}" if isinstance(val, float) else str(val)
             cells.append(txt + (f" (paper {ref})" if ref is not None else ""))

@@ -127,6 +127,9 @@ TANK = {
     "fluid": [{"name": "water", "box": [0.0, 0.0, 0.4, 0.2]}],
     "walls": [{"name": "tank", "type": "tank", "box": [0.0, 0.0, 0.4, 0.4], "lid": True}],
     "air": {"region": "domain", "start_time": 0.3},
+    # still water: the density-weighted pair pressure keeps the air's hydrostatics (the sum
+    # form lifts it by ~170 Pa at this resolution, numerics §13)
+    "scheme": {"interface_pressure": "density_weighted"},
     "probes": {"pressure": [{"name": "air", "position": [0.2, 0.3]}]},
     "output": {"checkpoint_interval": 1.0, "diagnostics_interval": 0.01},
     "runtime": {"threads": 1},
@@ -195,7 +198,8 @@ def test_a_branch_adds_air_to_a_single_phase_precursor(tmp_path):
 
 def test_air_that_leaves_the_window_is_removed_and_counted(tmp_path):
     """A column of water collapses under a window of air: the air it pushes out of the window
-    is removed (air_removed), none is left outside, the water outside keeps its free surface."""
+    is removed (air_removed), none is left outside, the water's volume is kept (within 1 %: its
+    dynamic pressure, about rho g H, compresses it by up to 1 % at c0 = 10 sqrt(gH))."""
     cfg = {
         "case": {"name": "window", "end_time": 0.15, "reference_depth": 0.2},
         "resolution": {"h_over_dx": 8},
@@ -214,7 +218,7 @@ def test_air_that_leaves_the_window_is_removed_and_counted(tmp_path):
     m = last_snapshot(run)
     air = (m.point_data["kind"] == 0) & (m.point_data["phase"] == 1)
     assert np.all(m.points[air, 1] <= 0.25 + 1e-9)
-    assert abs(d["volume"][-1] / d["volume"][0] - 1) < 2e-3
+    assert abs(d["volume"][-1] / d["volume"][0] - 1) < 1e-2
 
 
 # ---------------------------------------------------------------- mistakes
