@@ -1,8 +1,11 @@
 # Dam break against a vertical wall with the air around it (Buchner 2002 had air; numerics §13):
 # dambreak_buchner.yaml plus air in the lower 2 H of the tank from the start. Reproduces the
 # experiment's P1 and P2 with the air the water displaces and traps; compared side by side with
-# the single-phase run (validation/results/dambreak_air_h40.md). The air sets dt (c_air =
-# 340 m/s): about 14 times the single-phase steps, with 4 times the particles.
+# the single-phase run (python -m validation.dambreak_air_report). The air sets dt (c_g-w =
+# 604 m/s here): about 12 times the single-phase steps, with 4 times the particles.
+# Status (docs/validation.md, "Water and air"): at H/dx = 40 the first impact is met (P1
+# arrival and plateau nearer the experiment than single phase), then the run stops at
+# t sqrt(g/H) = 3.0 (a water particle thrown out from the run-up).
 extends: dambreak_buchner.yaml
 case:
   name: dambreak_buchner_air
