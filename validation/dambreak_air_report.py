@@ -8,7 +8,6 @@ validation.references.dambreak_metrics for both runs) and dambreak_air_<res>.png
 the experiment) to --out.
 """
 
-import argparse
 import json
 import sys
 from pathlib import Path
@@ -16,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from validation import references as R
+from validation.runs import report_parser, simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 CASES = {"single phase": "dambreak_buchner", "water and air": "dambreak_buchner_air"}
@@ -29,38 +29,28 @@ ROWS = [  # (label, metric key, experiment key)
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--resolution", type=float, default=40)
-    ap.add_argument("--out", default=str(ROOT / "validation/out"))
-    ap.add_argument("--arch", default="cpu")
-    ap.add_argument("--skip-run", action="store_true", help="reuse existing run directories")
-    a = ap.parse_args(argv)
+    a = report_parser(__doc__.splitlines()[0], 40).parse_args(argv)
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     from taichi_sph.output.rundir import RunDir
-    from taichi_sph.simulate import main as simulate
 
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     tag = f"{a.resolution:g}"
     runs = {label: out / f"{case}_{tag}" for label, case in CASES.items()}
     for label, case in CASES.items():
-        if a.skip_run:
-            continue
-        argv = [str(ROOT / f"configs/{case}.yaml"), "--resolution", tag, "--out", str(runs[label])]
-        rc = simulate(argv + ["--arch", a.arch, "--quiet", "--overwrite"])
-        if rc != 0:
-            return rc
+        if not a.skip_run:
+            simulate(ROOT / f"configs/{case}.yaml", runs[label], tag, arch=a.arch)
     metrics, walls = {}, {}
     fig, axs = plt.subplots(1, 2, figsize=(12, 4))
     for label, run in runs.items():
         rd = RunDir(run)
         H, rho, g = R.run_scales(rd)
         metrics[label] = R.dambreak_metrics(run, H=H, g=g, rho=rho)
-        walls[label] = R.run_wall_s(json.loads((run / "run.json").read_text())["summary"])
+        walls[label] = R.run_wall_s(json.loads((run / "run.json").read_text()).get("summary", {}))
         d = rd.probes("pressure")
         T = d["time"] * np.sqrt(g / H)
         for ax, name in zip(axs, ("P1", "P2")):
@@ -81,7 +71,8 @@ def main(argv=None) -> int:
     for text, key, ref in ROWS:
         cells = " | ".join(f"{metrics[k][key]:.3f}" for k in labels)
         lines.append(f"| {text} | {cells} | {first[ref]:.3f} |")
-    lines.append("| wall time [s] | " + " | ".join(f"{walls[k]:.0f}" for k in labels) + " | |")
+    wall = " | ".join("-" if walls[k] is None else f"{walls[k]:.0f}" for k in labels)  # stopped
+    lines.append(f"| wall time [s] | {wall} | |")
     (out / f"dambreak_air_{tag}.md").write_text("\n".join(lines) + "\n")
     (out / f"dambreak_air_{tag}.json").write_text(json.dumps(metrics, indent=1) + "\n")
     print("\n".join(lines))

@@ -5,7 +5,6 @@ writes plots (PNG) of simulated vs experimental P1/P2 and surge front, the press
 python -m validation.dambreak_report [--resolution 80] [--out validation/out] [--arch cpu]
 """
 
-import argparse
 import json
 import sys
 from pathlib import Path
@@ -13,17 +12,13 @@ from pathlib import Path
 import numpy as np
 
 from validation import references as R
+from validation.runs import report_parser
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--resolution", type=float, default=80)
-    ap.add_argument("--out", default=str(ROOT / "validation/out"))
-    ap.add_argument("--arch", default="cpu")
-    ap.add_argument("--skip-run", action="store_true", help="reuse existing run directories")
-    a = ap.parse_args(argv)
+    a = report_parser(__doc__.splitlines()[0], 80).parse_args(argv)
     import matplotlib
 
     matplotlib.use("Agg")

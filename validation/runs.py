@@ -2,11 +2,22 @@
 
 from __future__ import annotations
 
+import argparse
 import subprocess
 import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+def report_parser(description: str, resolution: float) -> argparse.ArgumentParser:
+    """The options every report script shares: --resolution, --out, --arch, --skip-run."""
+    ap = argparse.ArgumentParser(description=description)
+    ap.add_argument("--resolution", type=float, default=resolution)
+    ap.add_argument("--out", default=str(ROOT / "validation/out"))
+    ap.add_argument("--arch", default="cpu")
+    ap.add_argument("--skip-run", action="store_true", help="reuse existing run directories")
+    return ap
 
 
 def simulate_cmd(case, out, resolution, *extra, end_time=None, arch=None) -> list[str]:

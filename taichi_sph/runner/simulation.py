@@ -137,7 +137,7 @@ class Simulation:
             "steps": s.steps,
             "acc_max": s.acc_max,
             # False in a single-phase run: a branch of it that adds air seeds it at once
-            "air_seeded": s.case.air is not None and s.air_seeded,
+            "air_seeded": s.air_seeded,
             "next": self.next,
             "snapshots": self.snapshots,
             "wall_s": self.wall_before + time.perf_counter() - self._wall0,

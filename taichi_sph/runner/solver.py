@@ -73,7 +73,7 @@ class Solver:
         self.rk = RK4(self.ps)
         air = case.air
         self.air_window = AirWindow(self.ps, air.lo, air.hi) if air and air.window else None
-        self.air_seeded = air is None or not air.capacity
+        self.air_seeded = False  # set at air.start_time, or by the checkpoint resumed from
         self.remove_escaped = case.runtime["escaped"] == "remove"
         self.escaped = 0  # fluid particles removed so far (runtime.escaped = remove)
         self.events: list[str] = []  # messages for the log, taken by Simulation
@@ -113,7 +113,8 @@ class Solver:
 
     def air_due(self) -> bool:
         """The air is to be seeded now (air.start_time reached, not yet seeded)."""
-        return not self.air_seeded and self.t >= self.case.air.start_time - 1e-12
+        air = self.case.air
+        return air is not None and not self.air_seeded and self.t >= air.start_time - 1e-12
 
     def seed_air(self) -> int:
         """Seed the air region (setup.air) and go on with both phases; returns the count."""
@@ -181,8 +182,8 @@ class Solver:
         self.t, self.steps, self.acc_max = meta["t"], meta["steps"], meta["acc_max"]
         self.escaped = int(np.count_nonzero(arrays["kind"] == ESCAPED))
         self._phases_changed(arrays)
-        if self.case.air is not None:  # a checkpoint of the single-phase part seeds at once
-            self.air_seeded = bool(meta.get("air_seeded", False))
+        # a checkpoint of a single-phase run (or part) says False: its air is seeded at once
+        self.air_seeded = bool(meta.get("air_seeded", False))
 
     def _describe_bad(self, i: int, t: float) -> str:
         ps = self.ps

@@ -18,11 +18,11 @@ class AirWindow:
         self.lo = ti.Vector.field(ps.dim, ti.f64, shape=())
         self.hi = ti.Vector.field(ps.dim, ti.f64, shape=())
         self.lo[None], self.hi[None] = list(map(float, lo)), list(map(float, hi))
-        self.removed = ti.field(ti.i32, shape=())
 
     @ti.kernel
-    def _remove_outside(self):
-        self.removed[None] = 0
+    def remove_outside(self):
+        """Air outside the box becomes ESCAPED (diagnostics count it from there: no read back
+        here, so no host-device sync per step)."""
         for i in range(self.ps.n[None]):
             if self.ps.kind[i] == FLUID and self.ps.phase[i] == AIR:
                 x = self.ps.pos[i]
@@ -32,9 +32,3 @@ class AirWindow:
                         inside = 0
                 if inside == 0:
                     self.ps.kind[i] = ESCAPED
-                    ti.atomic_add(self.removed[None], 1)
-
-    def remove_outside(self) -> int:
-        """Remove the air outside the box; returns how many went."""
-        self._remove_outside()
-        return int(self.removed[None])
