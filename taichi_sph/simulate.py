@@ -20,7 +20,7 @@ from pathlib import Path
 from taichi_sph._version import __version__
 from taichi_sph.output import run_lock
 from taichi_sph.runner.runtime import ARCHS
-from taichi_sph.setup.config import ConfigError, load_case, with_new_defaults
+from taichi_sph.setup.config import ConfigError, case_differences, load_case, with_new_defaults
 
 ARCH_ENV = "TAICHI_SPH_ARCH"  # backend of every run that does not pass --arch (e.g. the tests)
 
@@ -106,27 +106,8 @@ def resolved_config(args) -> dict:
     return load_case(args.case, overrides)
 
 
-RESUME_FREE_RUNTIME = ("arch", "threads", "escaped")  # where it runs; what leaves the domain
 # what a branch may change: not the particles (air is seeded later, at air.start_time)
 BRANCH_FREE = ("scheme", "output", "runtime", "air")
-
-
-def _resume_differences(old: dict, new: dict, free=()) -> list[str]:
-    """Sections that differ between the checkpointed run and this one (end time, backend and
-    thread count, the sections in `free` and, when `free` is given, the case's name and
-    description excepted)."""
-    a, b = json.loads(json.dumps(with_new_defaults(old))), json.loads(json.dumps(new))
-    for cfg in (a, b):
-        cfg["case"].pop("end_time", None)
-        cfg["output"].pop("dir", None)
-        for k in RESUME_FREE_RUNTIME:
-            cfg["runtime"].pop(k, None)
-        if free:
-            cfg["case"].pop("name", None)
-            cfg["case"].pop("description", None)
-        for k in free:
-            cfg.pop(k, None)
-    return [k for k in b if a.get(k) != b[k]]
 
 
 def _changed_keys(old: dict, new: dict, prefix: str = "") -> dict:
@@ -204,7 +185,7 @@ def _check_branch(args, run_dir: Path, public_cfg: dict) -> dict | None:
         raise ConfigError("--branch-from: the new run needs its own --out directory")
     parent_info = json.loads(parent_json.read_text())
     parent_cfg = with_new_defaults(parent_info["config"])
-    diff = _resume_differences(parent_cfg, public_cfg, BRANCH_FREE)
+    diff = case_differences(parent_cfg, public_cfg, BRANCH_FREE)
     if diff:
         raise ConfigError(
             f"--branch-from: the case differs from {parent_json} in: "
@@ -229,7 +210,7 @@ def _check_resume(args, run_json: Path, public_cfg: dict) -> None:
             f"--resume: {run_json.parent} has no checkpoint to continue from"
             " (checkpoints/latest.json)"
         )
-    diff = _resume_differences(json.loads(run_json.read_text())["config"], public_cfg)
+    diff = case_differences(json.loads(run_json.read_text())["config"], public_cfg)
     if diff:
         raise ConfigError(
             f"--resume: the case differs from the run's run.json in: "

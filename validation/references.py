@@ -6,6 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
+from taichi_sph.output.rundir import run_wall_s  # noqa: F401  (the reports' import)
+
 DATA = Path(__file__).parent / "data"
 
 T_CHAR = 1.563  # s, the paper's characteristic period (its 4.2): a group's crests are ~T apart
@@ -22,11 +24,6 @@ def load_probe_csv(path) -> dict[str, np.ndarray]:
     from taichi_sph.output.rundir import read_csv
 
     return read_csv(Path(path))
-
-
-def run_wall_s(summary: dict):
-    """A run's wall time from run.json's summary: all its finished --resume parts."""
-    return summary.get("run_wall_s", summary.get("total_wall_s"))  # older runs: the last part
 
 
 def run_viscosity(run_dir, cfg: dict) -> float:

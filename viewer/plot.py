@@ -17,7 +17,7 @@ import math
 import sys
 from pathlib import Path
 
-import numpy as np
+from taichi_sph.output.rundir import moving_average
 
 from .rundir import RunDir, ViewerError, read_csv, run_cli
 
@@ -47,14 +47,6 @@ def load_reference(text: str):
         if c not in d:
             raise ViewerError(f"--reference {text!r}: no column {c!r} (has {', '.join(keys)})")
     return p.stem, {c: (d[keys[0]], d[c]) for c in cols}
-
-
-def moving_average(t, y, window: float):
-    """Moving average over `window` seconds (a transducer's finite response); 0 = raw."""
-    if window <= 0 or len(t) < 3:
-        return y
-    n = max(1, int(round(window / np.median(np.diff(t)))))
-    return np.convolve(y, np.ones(n) / n, mode="same")
 
 
 def plot_family(

@@ -121,6 +121,20 @@ def mid_span_layer(points: np.ndarray, kind: np.ndarray, dx: float) -> np.ndarra
     return np.abs(y - layer) < 0.5 * dx
 
 
+def run_wall_s(summary: dict):
+    """A run's wall time from run.json's summary: all its finished --resume parts."""
+    return summary.get("run_wall_s", summary.get("total_wall_s"))  # older runs: the last part
+
+
+def moving_average(t, y, window: float):
+    """Moving average over `window` seconds of a probe column (a transducer's finite response);
+    0 = raw."""
+    if window <= 0 or len(t) < 3:
+        return y
+    n = max(1, int(round(window / np.median(np.diff(t)))))
+    return np.convolve(y, np.ones(n) / n, mode="same")
+
+
 def read_csv(path: Path) -> ProbeTable:
     """A CSV with '#' comment lines and a header row, as float columns, with the units of its
     `# units:` line (bad rows are skipped: the last line of a running run may be half

@@ -9,6 +9,7 @@ mistake raises `ConfigError` with one line naming the key, the value and what is
 from __future__ import annotations
 
 import copy
+import json
 import math
 import os
 import re
@@ -642,6 +643,27 @@ def load_case(path: str | Path, overrides: list[str] = ()) -> dict:
     cfg = resolve(raw, overrides)
     cfg["_source"] = str(path)
     return cfg
+
+
+RESUME_FREE_RUNTIME = ("arch", "threads", "escaped")  # where it runs; what leaves the domain
+
+
+def case_differences(old: dict, new: dict, free=()) -> list[str]:
+    """Sections that differ between the checkpointed run and this one (end time, backend and
+    thread count, the sections in `free` and, when `free` is given, the case's name and
+    description excepted)."""
+    a, b = json.loads(json.dumps(with_new_defaults(old))), json.loads(json.dumps(new))
+    for cfg in (a, b):
+        cfg["case"].pop("end_time", None)
+        cfg["output"].pop("dir", None)
+        for k in RESUME_FREE_RUNTIME:
+            cfg["runtime"].pop(k, None)
+        if free:
+            cfg["case"].pop("name", None)
+            cfg["case"].pop("description", None)
+        for k in free:
+            cfg.pop(k, None)
+    return [k for k in b if a.get(k) != b[k]]
 
 
 def _cross_checks(cfg: dict) -> None:

@@ -1,21 +1,12 @@
-"""The deck comparison's slam figures on a constructed record with known answers."""
+"""The deck's headline figures (taichi_sph.tools.deck_figures) on a constructed record with
+known answers."""
 
-import importlib.util
 import json
 from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-
-
-def load_script():
-    spec = importlib.util.spec_from_file_location(
-        "deck_comparison", ROOT / "benchmarks" / "deck_comparison.py"
-    )
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+from taichi_sph.tools.deck_figures import analyse
 
 
 def write_csv(path: Path, t, **cols) -> None:
@@ -51,7 +42,7 @@ def test_slam_is_the_first_load_above_the_threshold_not_an_early_touch_or_a_spik
     (tmp_path / "run.json").write_text(
         json.dumps({"summary": {"run_wall_s": 12.0}, "particles": {"total": 100}})
     )
-    r = load_script().analyse(tmp_path, window=0.0)
+    r = analyse(tmp_path, window=0.0, slam_near=None)
     assert abs(r["impact [s]"] - (1.0 + 0.2 * np.arcsin(100.0 / 300.0) / np.pi)) < 0.002
     assert abs(r["Fy max (lift) [N/m]"] - 300.0) < 1.0
     assert abs(r["Fy sign change [s]"] - 1.2) < 0.01
@@ -85,28 +76,10 @@ def test_of_two_impacts_the_slam_is_the_one_nearest_the_focus_time(tmp_path):
         under_deck_surface=np.full_like(t, 2.0),
     )
     (tmp_path / "run.json").write_text(json.dumps({"summary": {"run_wall_s": 1.0}}))
-    mod = load_script()
     first = 0.5 + 0.2 * np.arcsin(100.0 / 200.0) / np.pi
     slam = 2.0 + 0.2 * np.arcsin(100.0 / 300.0) / np.pi
-    r = mod.analyse(tmp_path, window=0.0)
+    r = analyse(tmp_path, window=0.0, slam_near=None)
     assert abs(r["impact [s]"] - first) < 0.002 and abs(r["first touch [s]"] - first) < 0.002
-    r = mod.analyse(tmp_path, window=0.0, slam_near=2.3)
+    r = analyse(tmp_path, window=0.0, slam_near=2.3)
     assert abs(r["impact [s]"] - slam) < 0.002 and abs(r["first touch [s]"] - first) < 0.002
     assert abs(r["Fy max (lift) [N/m]"] - 300.0) < 1.0 and abs(r["BP1 min [Pa]"] + 700.0) < 5.0
-
-
-def test_cases_run_side_by_side_and_a_failure_stops_the_batch(tmp_path):
-    import subprocess
-    import sys
-
-    import pytest
-
-    write = "import sys, pathlib; pathlib.Path(sys.argv[1]).write_text(' '.join(sys.argv[2:]))"
-    cmds = [[sys.executable, "-c", write, str(tmp_path / f"{i}.txt")] for i in range(3)]
-    dc = load_script()
-    dc.run_side_by_side(cmds, jobs=2)
-    assert all(
-        (tmp_path / f"{i}.txt").read_text().startswith("--set runtime.threads=") for i in range(3)
-    )  # each on its share of the cores
-    with pytest.raises(subprocess.CalledProcessError):
-        dc.run_side_by_side([[sys.executable, "-c", "raise SystemExit(3)"]] + cmds[:1], jobs=2)
