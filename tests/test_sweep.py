@@ -59,6 +59,15 @@ def test_a_sweep_file_expands_to_named_runs_with_one_stage_per_resolution(tmp_pa
     names = list(sw.runs)  # every run after the runs it starts from
     assert all(names.index(n) < names.index(r.name) for r in sw.runs.values() for n in r.needs)
     assert spec.load(tmp_path / "s.yaml").runs.keys() == sw.runs.keys()  # deterministic
+    # the command's --set joins the file's set: every run and stage
+    doc["runs"]["grid"].pop("resolution.h_over_dx")
+    sw = spec.load(write_sweep(tmp_path / "s.yaml", doc), ["resolution.h_over_dx=40"])
+    assert list(sw.runs) == [
+        "flume",
+        "hydrostatic__scheme.tic=true",
+        "hydrostatic__scheme.tic=false",
+    ]
+    assert all(r.overrides["resolution.h_over_dx"] == 40 for r in sw.runs.values())
 
 
 @pytest.mark.parametrize(

@@ -1,5 +1,5 @@
 """python -m taichi_sph.sweep SWEEP.yaml [--scheduler tcp://HOST:8786] [--workers N]
-[--threads-per-run K] [--out DIR] [--dry-run] [--retry-failed] [--arch ARCH]
+[--threads-per-run K] [--out DIR] [--dry-run] [--retry-failed] [--arch ARCH] [--set KEY=VALUE]
 
 Exit codes: 0 every run done, 1 some run failed (the manifest and the summary say which and
 why), 2 a mistake in the sweep file or the command (one line).
@@ -44,6 +44,13 @@ def parse_args(argv=None):
         "--retry-failed", action="store_true", help="run failed runs again (from scratch)"
     )
     ap.add_argument("--arch", help="Taichi backend of every run (simulate --arch)")
+    ap.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="add to the sweep's set (every run and stage), e.g. resolution.h_over_dx=50",
+    )
     return ap.parse_args(argv)
 
 
@@ -74,7 +81,7 @@ def main(argv=None) -> int:
     try:
         if args.threads_per_run < 1 or (args.workers is not None and args.workers < 1):
             raise SweepError("--workers and --threads-per-run: at least 1")
-        sweep = load(args.sweep)
+        sweep = load(args.sweep, args.set)
         out = Path(args.out or f"runs/sweeps/{sweep.name}").resolve()
         before = manifest.read(out)
         steps = plan(sweep, out, args.retry_failed, before)

@@ -160,8 +160,9 @@ def _rows(group: dict, where: str) -> list[dict]:
     return [{**g, **z} for g in grows for z in zrows]
 
 
-def load(path: str | Path) -> Sweep:
-    """Read and expand a sweep file (raises SweepError)."""
+def load(path: str | Path, extra: list[str] = ()) -> Sweep:
+    """Read and expand a sweep file (raises SweepError); `extra`: KEY=VALUE overrides added to
+    its `set` (the command's --set)."""
     path = Path(path)
     try:
         doc = yaml.safe_load(path.read_text())
@@ -173,6 +174,14 @@ def load(path: str | Path) -> Sweep:
     _check_keys(doc, TOP_KEYS, "sweep file")
     base = path.parent.resolve()
     shared = _overrides(_mapping(doc.get("set"), "set"), "set")
+    for text in extra:
+        key, sep, value = text.partition("=")
+        if not sep or not _case_key(key.strip()):
+            raise SweepError(f"--set {text!r}: expected KEY=VALUE with a dotted case key")
+        try:
+            shared[key.strip()] = yaml.safe_load(value)
+        except yaml.YAMLError:
+            raise SweepError(f"--set {key}: value {value!r} is not valid YAML") from None
     stages = _mapping(doc.get("stages"), "stages")
     for sname, st in stages.items():
         st = _mapping(st, f"stages.{sname}")
