@@ -68,6 +68,10 @@ def test_a_sweep_file_expands_to_named_runs_with_one_stage_per_resolution(tmp_pa
         "hydrostatic__scheme.tic=false",
     ]
     assert all(r.overrides["resolution.h_over_dx"] == 40 for r in sw.runs.values())
+    sw.only(["*tic=false"])  # a subset, with the stage it needs
+    assert list(sw.runs) == ["flume", "hydrostatic__scheme.tic=false"]
+    with pytest.raises(spec.SweepError, match="--only x: matches no run"):
+        sw.only(["x"])
 
 
 @pytest.mark.parametrize(

@@ -1,5 +1,6 @@
 """python -m taichi_sph.sweep SWEEP.yaml [--scheduler tcp://HOST:8786] [--workers N]
 [--threads-per-run K] [--out DIR] [--dry-run] [--retry-failed] [--arch ARCH] [--set KEY=VALUE]
+[--only GLOB]
 
 Exit codes: 0 every run done, 1 some run failed (the manifest and the summary say which and
 why), 2 a mistake in the sweep file or the command (one line).
@@ -51,6 +52,13 @@ def parse_args(argv=None):
         metavar="KEY=VALUE",
         help="add to the sweep's set (every run and stage), e.g. resolution.h_over_dx=50",
     )
+    ap.add_argument(
+        "--only",
+        action="append",
+        default=[],
+        metavar="GLOB",
+        help="run only the runs whose names match (and the stages they need), e.g. 'h065__*'",
+    )
     return ap.parse_args(argv)
 
 
@@ -82,6 +90,7 @@ def main(argv=None) -> int:
         if args.threads_per_run < 1 or (args.workers is not None and args.workers < 1):
             raise SweepError("--workers and --threads-per-run: at least 1")
         sweep = load(args.sweep, args.set)
+        sweep.only(args.only)
         out = Path(args.out or f"runs/sweeps/{sweep.name}").resolve()
         before = manifest.read(out)
         steps = plan(sweep, out, args.retry_failed, before)

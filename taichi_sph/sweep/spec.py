@@ -27,6 +27,7 @@ as well as case keys. Every mistake is a SweepError: one line naming the key.
 
 from __future__ import annotations
 
+import fnmatch
 import hashlib
 import itertools
 import json
@@ -85,6 +86,23 @@ class Sweep:
     @property
     def leaves(self) -> list[Run]:
         return [r for r in self.runs.values() if r.stage is None]
+
+    def only(self, patterns: list[str]) -> None:
+        """Keep the leaves whose names match one of the glob patterns, and the stages they
+        need (SweepError when a pattern matches none)."""
+        if not patterns:
+            return
+        for pat in patterns:
+            if not any(fnmatch.fnmatchcase(r.name, pat) for r in self.leaves):
+                names = ", ".join(r.name for r in self.leaves)
+                raise SweepError(f"--only {pat}: matches no run (runs: {names})")
+        keep = {
+            r.name for r in self.leaves if any(fnmatch.fnmatchcase(r.name, p) for p in patterns)
+        }
+        for name in reversed(list(self.runs)):  # dependants come after what they need
+            if name in keep:
+                keep.update(self.runs[name].needs)
+        self.runs = {n: r for n, r in self.runs.items() if n in keep}
 
 
 def _yaml_value(v) -> str:
