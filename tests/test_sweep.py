@@ -262,3 +262,12 @@ def test_a_run_directory_holding_another_case_or_a_failure_is_left_alone(tmp_pat
     before = {"status": "failed", "reason": "exit 2: error: ..."}
     assert P.decide(run, fresh, False, before).action == P.KEEP_FAILED
     assert P.decide(run, fresh, True, before).action == P.RERUN
+
+
+def test_the_solver_never_imports_dask():
+    code = (
+        "import sys, taichi_sph.simulate, taichi_sph.runner.simulation;"
+        "bad = [m for m in ('dask', 'distributed') if m in sys.modules];"
+        "sys.exit(1 if bad else 0)"
+    )
+    assert subprocess.run([sys.executable, "-c", code], cwd=ROOT).returncode == 0

@@ -209,3 +209,46 @@ def test_an_obstacle_on_the_flume_bed_under_a_passing_wave_is_watertight(taichi_
     f = load_probe_csv(run / "probes" / "forces.csv")
     ref = -RHO * G * (0.4 - 0.12) * 0.4
     assert abs(f["step_Fy"].mean() / ref - 1) < 0.03, f["step_Fy"].mean() / ref
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="measured: a two-particle sheet landing at (1, -0.5) m/s on the plate's dry top rebounds"
+    " into tension (to -75 kPa, nothing brings a free sheet back to p = 0), the wall's no-pull"
+    " rule then leaves the dry face without push, and 4 of its 18 particles sink more than"
+    " dx/2 into the plate from 0.15 s on (docs/validation.md, green water sinking into the deck)",
+)
+def test_a_thin_sheet_landing_on_a_deck_top_stays_out_of_the_deck(taichi_backend, tmp_path):
+    """The green water of the main job at H/dx = 25 on the 0.12 m (4.3 dx) deck: a sheet two
+    particles thick landing on the deck's top must stay out of it (no particle deeper than
+    dx/2 inside the deck in 0.4 s)."""
+    dx, top = 0.7 / 25, 0.8685
+    plate = [0.3, top - 0.12, 0.8, top]
+    raw = {
+        "case": {"name": "sheet", "end_time": 0.4, "reference_depth": 0.7},
+        "resolution": {"h_over_dx": 25},
+        "physics": {"gravity": [0.0, -G], "u_ref": 2.62},
+        "fluid": [
+            {
+                "name": "sheet",
+                "box": [0.35, top + 0.5 * dx, 0.6, top + 2.5 * dx],
+                "pressure": "zero",
+                "velocity": [1.0, -0.5],
+            }
+        ],
+        "walls": [
+            {"name": "tank", "type": "tank", "box": [0.0, 0.0, 1.2, 1.2]},
+            {"name": "deck", "type": "rectangle", "box": plate},
+        ],
+        "output": {"snapshot_interval": 0.05},
+        "runtime": {"escaped": "remove"},
+    }
+    run = run_raw(raw, tmp_path)
+    deepest = 0
+    for f in sorted(glob.glob(str(run / "snapshots" / "snap_*.vtu"))):
+        m = meshio.read(f)
+        x, fl = m.points, m.point_data["kind"] == 0
+        inside = fl & (x[:, 0] > plate[0] + 0.5 * dx) & (x[:, 0] < plate[2] - 0.5 * dx)
+        inside &= (x[:, 1] < top - 0.5 * dx) & (x[:, 1] > plate[1])
+        deepest = max(deepest, int(inside.sum()))
+    assert deepest == 0, f"{deepest} particles deeper than dx/2 in the deck"

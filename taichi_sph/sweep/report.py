@@ -145,7 +145,7 @@ def plots(sweep: Sweep, table: list[dict], entries: dict, out: Path) -> list[Pat
         made.append(folder / f"{family}.png")
         fig.savefig(made[-1], dpi=120)
         plt.close(fig)
-    for p in sweep.plots:
+    for i, p in enumerate(sweep.plots):
         xs = [row.get(p["x"]) for row in done]
         if not done or any(not isinstance(x, (int, float)) for x in xs):
             continue
@@ -159,8 +159,7 @@ def plots(sweep: Sweep, table: list[dict], entries: dict, out: Path) -> list[Pat
             ax.grid(alpha=0.3)
         fig.suptitle(sweep.name)
         fig.tight_layout()
-        stem = f"{p['x']}_vs_" + "_".join(p["y"])
-        made.append(folder / (Path(_safe(stem)).name + ".png"))
+        made.append(folder / f"{i + 1}_vs_{_safe(p['x'])}.png")
         fig.savefig(made[-1], dpi=120)
         plt.close(fig)
     return made
