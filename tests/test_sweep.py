@@ -79,6 +79,7 @@ def test_a_sweep_file_expands_to_named_runs_with_one_stage_per_resolution(tmp_pa
     [
         ({"runs": {"case": "nope.yaml"}}, "runs.case: nope.yaml: no such case file"),
         ({"colour": 1}, "sweep file.colour: unknown key"),
+        ({"slam": {"impact_load": "high"}}, "slam.impact_load: a number >= 0"),
         ({"runs": {"case": str(HYDRO), "branch_from": "x"}}, "runs.branch_from: no stage 'x'"),
         (
             {"runs": {"case": str(HYDRO), "zip": {"scheme.tic": [True], "scheme.delta": [1, 2]}}},

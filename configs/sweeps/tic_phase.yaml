@@ -15,6 +15,8 @@ stages:
   flume:
     case: ../focused_h065.yaml
     set: {case.end_time: 16.0, output.snapshot_interval: 0.5}
+slam:                            # with air the lift stays near 100 N/m (cushioned): a lower mark
+  impact_load: 50.0              # N/m, the filtered F_y rise that marks the slam
 runs:
   start_from: flume
   start_at: 16.0

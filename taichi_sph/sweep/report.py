@@ -38,7 +38,10 @@ def figures(sweep: Sweep, directory: Path) -> dict:
     out = {}
     forces = directory / "probes" / "forces.csv"
     if forces.is_file() and "platform_Fy" in read_csv(forces):
-        out.update(deck_figures.analyse(directory, FILTER_S))
+        slam = sweep.slam
+        out.update(
+            deck_figures.analyse(directory, slam["filter"], slam["impact_load"], slam["near"])
+        )
     for f in sweep.figures:
         path = directory / "probes" / f"{f['family']}.csv"
         try:

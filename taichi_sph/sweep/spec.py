@@ -38,7 +38,8 @@ from pathlib import Path
 import yaml
 
 RUN_KEYS = ("case", "start_from", "branch_from", "start_at")  # what a run is, beside overrides
-TOP_KEYS = ("sweep", "description", "set", "stages", "runs", "figures", "plots")
+TOP_KEYS = ("sweep", "description", "set", "stages", "runs", "figures", "plots", "slam")
+SLAM_DEFAULTS = {"impact_load": 100.0, "near": 18.7, "filter": 0.02}  # deck_figures.analyse
 GROUP_KEYS = RUN_KEYS + ("set", "grid", "zip")
 STAGE_KEYS = ("case", "set", "inherit", "start_from", "branch_from", "start_at")
 FIGURE_KEYS = ("name", "family", "column", "stat")
@@ -82,6 +83,7 @@ class Sweep:
     runs: dict  # name -> Run, each after the runs it needs
     figures: list
     plots: list
+    slam: dict = field(default_factory=lambda: dict(SLAM_DEFAULTS))
 
     @property
     def leaves(self) -> list[Run]:
@@ -277,6 +279,7 @@ def load(path: str | Path, extra: list[str] = ()) -> Sweep:
         file=path.resolve(),
         runs=runs,
         figures=_figures(doc.get("figures")),
+        slam=_slam(doc.get("slam")),
         plots=_plots(doc.get("plots")),
     )
 
@@ -300,6 +303,17 @@ def _link(run: Run, spec: dict, where: str, stage_of) -> None:
         raise SweepError(f"{where}.start_at: only with start_from")
     if "branch_from" in spec:
         run.branch_from = stage_of(spec["branch_from"], f"{where}.branch_from")
+
+
+def _slam(value) -> dict:
+    """How the deck figures find the slam: F_y [N/m] through `impact_load` nearest `near` [s],
+    pressures and forces through a `filter` [s] moving average."""
+    value = _mapping(value, "slam")
+    _check_keys(value, tuple(SLAM_DEFAULTS), "slam")
+    for k, v in value.items():
+        if not isinstance(v, (int, float)) or isinstance(v, bool) or v < 0:
+            raise SweepError(f"slam.{k}: a number >= 0, got {v!r}")
+    return {**SLAM_DEFAULTS, **{k: float(v) for k, v in value.items()}}
 
 
 def _figures(value) -> list:
