@@ -211,13 +211,6 @@ def test_an_obstacle_on_the_flume_bed_under_a_passing_wave_is_watertight(taichi_
     assert abs(f["step_Fy"].mean() / ref - 1) < 0.03, f["step_Fy"].mean() / ref
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="measured: a two-particle sheet landing at (1, -0.5) m/s on the plate's dry top rebounds"
-    " into tension (to -75 kPa, nothing brings a free sheet back to p = 0), the wall's no-pull"
-    " rule then leaves the dry face without push, and 4 of its 18 particles sink more than"
-    " dx/2 into the plate from 0.15 s on (docs/validation.md, green water sinking into the deck)",
-)
 def test_a_thin_sheet_landing_on_a_deck_top_stays_out_of_the_deck(taichi_backend, tmp_path):
     """The green water of the main job at H/dx = 25 on the 0.12 m (4.3 dx) deck: a sheet two
     particles thick landing on the deck's top must stay out of it (no particle deeper than

@@ -160,6 +160,8 @@ class Solver:
             self.rk.stage(s, dt)
         if self.case.scheme.shifting:
             self.shifting.apply()
+        if self.case.scheme.surface_tension == "release":
+            self.scheme.release_surface_tension()
         self.acc_max = acc
         self.t = t + dt
         self.steps += 1

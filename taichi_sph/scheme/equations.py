@@ -87,6 +87,7 @@ class DeltaPlusScheme:
             visc=vec,
             shift_sum=vec,
             wall_dir=vec,
+            held=ti.i32,
         )
 
     @ti.func
@@ -112,6 +113,15 @@ class DeltaPlusScheme:
                 self.ps.p[i] = eos.pressure(
                     self.ps.rho[i], self.ps.rho0[k], self.ps.B[k], self.ps.gamma[k]
                 )
+
+    @ti.kernel
+    def release_surface_tension(self):
+        """rho_i = max(rho_i, rho0) for water at a free surface after the step (numerics §8): on
+        the surface itself, and in S_F unless a wetted wall holds it in tension (suction); not at
+        the interface with air, whose pressure the water must follow."""
+        for i in range(self.ps.n[None]):
+            if self.ps.kind[i] == FLUID and self.ps.tension_free[i] == 1:
+                self.ps.rho[i] = ti.max(self.ps.rho[i], self.ps.rho0[WATER])
 
     @ti.func
     def renormalisation_pair(self, j, r_ji, d2, acc: ti.template()):
@@ -189,6 +199,8 @@ class DeltaPlusScheme:
         acc.sum_gw += gw * v_j
         if kind == GHOST:
             acc.wall_tension += ti.min(p_j, 0.0) * gw * v_j
+            if p_j < 0.0 and not self.ps.behind(j, r_ji):
+                acc.held = 1
 
         if kind != OTHER_PHASE and d2 > 0.0:  # (coincident particles: no 1/r^2 terms)
             grad_rho_j = acc.grad_rho_i  # ghosts take <grad rho>_i (numerics §8)
@@ -234,6 +246,7 @@ class DeltaPlusScheme:
                     visc=zero,
                     shift_sum=zero,
                     wall_dir=zero,
+                    held=0,
                 )
                 self.grid.for_each_neighbour(i, xi, 4.0 * h * h, self.right_hand_side_pair, acc)
                 alpha_i, delta_i = self.damping.coefficients(xi, alpha, delta)  # numerics §6
@@ -248,6 +261,12 @@ class DeltaPlusScheme:
                 elif (acc.in_sf == 1 and ph == WATER) or acc.in_wall == 1:
                     grad_p -= acc.wall_tension + ti.min(p_i, 0.0) * acc.wall_dir
                 accel = g - grad_p / rho_i + alpha_i * h * c0 * rho0 / rho_i * acc.visc
+                self.ps.tension_free[i] = ti.cast(
+                    ph == WATER
+                    and acc.interface == 0
+                    and (self.ps.fs[i] == 1 or (acc.in_sf == 1 and acc.held == 0)),
+                    ti.i32,
+                )
                 self.ps.drho[i] = acc.drho_cont + delta_i * h * c0 * acc.drho_diff
                 self.ps.dvel[i] = accel
                 ti.atomic_max(self.acc_max[None], accel.norm())

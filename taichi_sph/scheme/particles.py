@@ -80,6 +80,7 @@ class Particles:
         self.lam = ti.field(real, cap)
         self.fs = ti.field(ti.i32, cap)  # 1 = free-surface particle
         self.n_fluid_nb = ti.field(ti.i32, cap)
+        self.tension_free = ti.field(ti.i32, cap)  # 1: water at a free surface (numerics §8)
         self.drho = ti.field(real, cap)
         self.dvel = vec.field(shape=cap)
         self.shift = vec.field(shape=cap)

@@ -60,6 +60,7 @@ class Scheme:
     eos_floor: float
     shift_at_walls: str
     interface_pressure: str = "sum"  # numerics §13
+    surface_tension: str = "release"  # numerics §8
 
 
 @dataclass
@@ -359,6 +360,7 @@ def _scheme(cfg: dict, h: float, dx: float, mach: float) -> Scheme:
         eos_floor=s["eos_floor"],
         shift_at_walls=s["shift_at_walls"],
         interface_pressure=s["interface_pressure"],
+        surface_tension=s["surface_tension"],
     )
 
 

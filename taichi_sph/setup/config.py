@@ -286,6 +286,11 @@ SCHEMA = Section({
         "shift_at_walls": Key("tangential", "-", "next to a wall: tangential = the wall-normal"
                               " part of a shift is removed; away = only its part into the wall"
                               " (numerics §5)", "str", choices=("tangential", "away")),
+        "surface_tension": Key("release", "-", "water at a free surface: release = its density"
+                               " is raised to rho0 after each step where it would hold tension"
+                               " (a free surface is at p = 0; SPHinXsys's free-surface density"
+                               " rule), keep = it holds what continuity gives (numerics §8)",
+                               "str", choices=("release", "keep")),
         "interface_pressure": Key("sum", "-", "pressure of a water-air pair: sum = p_i + p_j (stable;"
                                   " the air feels the water's interface pressure), density_weighted"
                                   " = Hu & Adams 2006 (hydrostatics right; unstable in a dam break),"
