@@ -29,8 +29,8 @@ def test_wall_pressure_follows_the_free_streamline_solution(jet):
 
 @pytest.mark.xfail(
     strict=True,
-    reason="F_x -4.9 % of rho U^2 b (-0.5 % while walls still pulled the spreading sheet's free "
-    "surface; numerics §8, docs/validation.md)",
+    reason="F_x -3.6 % of rho U^2 b (-5.2 % while the spreading sheet's surface held tension, "
+    "-0.5 % while walls still pulled it; numerics §8, docs/validation.md)",
 )
 def test_wall_force_is_the_momentum_flux(jet):
     """F_x = rho U^2 b within 3 %."""
