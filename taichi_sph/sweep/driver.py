@@ -11,6 +11,8 @@ import time
 import uuid
 from pathlib import Path
 
+from taichi_sph.output.rundir import run_wall_s
+
 from . import manifest
 from .execute import run_one
 from .plan import CONFLICT, KEEP_FAILED, SKIP, Step
@@ -43,8 +45,7 @@ def _previous_wall(step: Step) -> float | None:
         info = json.loads((step.dir / "run.json").read_text())
     except (OSError, ValueError):
         return None
-    s = info.get("summary", {})
-    return s.get("run_wall_s", s.get("total_wall_s"))
+    return run_wall_s(info.get("summary", {}))
 
 
 class Progress:

@@ -316,14 +316,21 @@ def _slam(value) -> dict:
     return {**SLAM_DEFAULTS, **{k: float(v) for k, v in value.items()}}
 
 
-def _figures(value) -> list:
+def _entries(value, section: str, keys, shape: str):
+    """(i, mapping) for each entry of a list-of-mappings section (figures, plots), each checked
+    for unknown keys."""
     value = value or []
     if not isinstance(value, list):
-        raise SweepError("figures: a list of {name, family, column, stat}")
+        raise SweepError(f"{section}: a list of {shape}")
+    for i, entry in enumerate(value):
+        entry = _mapping(entry, f"{section}[{i}]")
+        _check_keys(entry, keys, f"{section}[{i}]")
+        yield i, entry
+
+
+def _figures(value) -> list:
     out = []
-    for i, f in enumerate(value):
-        f = _mapping(f, f"figures[{i}]")
-        _check_keys(f, FIGURE_KEYS, f"figures[{i}]")
+    for i, f in _entries(value, "figures", FIGURE_KEYS, "{name, family, column, stat}"):
         for k in ("family", "column"):
             if not isinstance(f.get(k), str):
                 raise SweepError(f"figures[{i}].{k}: needed (a probe family, one of its columns)")
@@ -335,13 +342,8 @@ def _figures(value) -> list:
 
 
 def _plots(value) -> list:
-    value = value or []
-    if not isinstance(value, list):
-        raise SweepError("plots: a list of {x, y}")
     out = []
-    for i, p in enumerate(value):
-        p = _mapping(p, f"plots[{i}]")
-        _check_keys(p, ("x", "y"), f"plots[{i}]")
+    for i, p in _entries(value, "plots", ("x", "y"), "{x, y}"):
         y = p.get("y")
         y = [y] if isinstance(y, str) else y
         if not isinstance(p.get("x"), str) or not y or not all(isinstance(c, str) for c in y):
