@@ -46,6 +46,16 @@ def field_bytes(objects) -> int:
     return total
 
 
+def compiled_kernels() -> int:
+    """Taichi kernels compiled so far in this process (each kernel once per distinct template
+    argument set): what the offline cache holds for the run."""
+    import gc
+
+    from taichi.lang.kernel_impl import Kernel
+
+    return sum(len(k.compiled_kernels) for k in gc.get_objects() if isinstance(k, Kernel))
+
+
 def bytes_per_particle(solver) -> float:
     """The solver's own fields (particle store, cell grid, RK registers) per particle of
     capacity: what a run of N particles needs on the device, N times this."""
@@ -126,12 +136,14 @@ def main(argv=None):
             "arch": info["arch"],
             "precision": info["precision"],
             "bytes_per_particle": bytes_per_particle(solver),
+            "kernels_compiled": compiled_kernels(),
         }
         records.append(rec)
         print(
             f"{rec['bytes_per_particle']:6.0f} B/particle  "
             f"{n:9d} particles  {a.steps} steps  {wall:8.2f} s  "
-            f"{rec['particle_steps_per_s']:10.3g} particle-steps/s  (warm-up {compile_s:.1f} s)",
+            f"{rec['particle_steps_per_s']:10.3g} particle-steps/s  (warm-up {compile_s:.1f} s,"
+            f" {rec['kernels_compiled']} kernels compiled)",
             flush=True,
         )
         if a.profile:
