@@ -213,5 +213,19 @@ def test_a_file_that_is_not_utf8_is_named_with_its_line(tmp_path):
 
 
 def test_flume_and_deck_cases_remove_escaped_spray():
-    for name in ("regular_h050", "focused_h065", "focused_h070_sph", "h065", "h070"):
+    for name in ("regular_h050", "focused_h065", "focused_h070_sph", "h065", "h070", "h070_single"):
         assert load_case(CONFIGS / f"{name}.yaml")["runtime"]["escaped"] == "remove", name
+
+
+def test_the_main_job_runs_the_papers_two_phase_model():
+    """configs/h070.yaml is h070_single.yaml (same flume, deck and sensors) with air in a window
+    around the deck from before the slam (about 18.63 s at H/dx = 25) to the end."""
+    main, single = load_case(CONFIGS / "h070.yaml"), load_case(CONFIGS / "h070_single.yaml")
+    assert single["air"]["region"] == "none"
+    air = main["air"]
+    assert air["region"] == "window" and air["start_time"] < 18.63 - 0.2
+    x0, y0, x1, y1 = air["window"]
+    (deck,) = [w for w in main["walls"] if w["name"] == "platform"]
+    assert x0 < deck["box"][0] and x1 > deck["box"][2] and y0 < 0.7 < deck["box"][3] < y1
+    for key in ("walls", "probes", "absorbers", "fluid"):
+        assert main[key] == single[key], key

@@ -18,7 +18,7 @@ runs:
   start_from: flume
   start_at: 16.0
   zip:
-    case: [../h070.yaml, ../h070_hb07785.yaml, ../h070_hb07985.yaml]
+    case: [../h070_single.yaml, ../h070_hb07785.yaml, ../h070_hb07985.yaml]
     tag.clearance_m: [0.0485, 0.0785, 0.0985]
 plots:
   - {x: tag.clearance_m, y: ["V_G max [m3/m]", "Fx max [N/m]", "Fy max (lift) [N/m]", "Fy min (suction) [N/m]"]}

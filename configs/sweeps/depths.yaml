@@ -17,7 +17,7 @@ stages:
 runs:
   start_at: 16.0
   zip:
-    case: [../h065.yaml, ../h067.yaml, ../h070.yaml]
+    case: [../h065.yaml, ../h067.yaml, ../h070_single.yaml]
     start_from: [flume_h065, flume_h067, flume_h070]
     tag.depth_m: [0.65, 0.67, 0.70]
 plots:

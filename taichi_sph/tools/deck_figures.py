@@ -27,6 +27,8 @@ PAPER = {  # numerics §10 (paper's experiments and multiphase simulations)
     "h070_hb07785": {"Fx max [N/m]": 900.0, "V_G max [m3/m]": 0.017},
     "h070_hb07985": {"V_G max [m3/m]": 0.014},
 }
+PAPER["h070_single"] = PAPER["h070"]  # the main job's deck without its air
+PAPER["h065_air"] = PAPER["h065"]
 
 
 QUIET_S = 0.5  # s below the impact load that separate two impacts
