@@ -270,7 +270,8 @@ def _fluid_block(
     for slo, shi in solids:  # no fluid inside solid bodies
         pts = pts[~np.all((pts > slo) & (pts < shi), axis=1)]
     if len(ghosts):  # nor on top of any ghost (dx/2 from one counts: a body off the lattice)
-        dist, _ = cKDTree(ghosts).query(pts)
+        # bounded: a point farther than dx from every ghost reads inf (far faster at 10^6)
+        dist, _ = cKDTree(ghosts).query(pts, distance_upper_bound=dx)
         pts = pts[dist > 0.5 * dx * (1.0 + 1e-6)]
     k = PHASES.index(blk["phase"])
     ph = phases[k]
