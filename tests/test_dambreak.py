@@ -2,10 +2,10 @@
 
 Tolerances of the dam break's acceptance criteria, in t sqrt(g/H) and p/(rho g H). The first-
 impact plateau is not yet within tolerance at this resolution (the run-up film is one or two
-particles thick, so P1 rises over 0.4 instead of jumping) and the P2 peak is over-predicted;
-both checks are expected failures (strict: they turn red the day they pass) until the scheme
-gets them right. The plateau depends steeply on height (2.7-3.0 mean 1.46 at y = 0.03 m, 0.37 at
-0.115 m, 0.085 at 0.151-0.160 m, measured at H/dx = 40): the free-slip front is a thin wedge
+particles thick, so P1 rises over 0.4 instead of jumping), nor the pressure under the run-up
+film's tip: both are expected failures (strict: they turn red the day they pass) until the
+scheme gets them right. The plateau depends steeply on height (2.7-3.0 mean 1.46 at y = 0.03 m,
+0.37 at 0.115 m, 0.085 at 0.151-0.160 m, measured at H/dx = 40): the free-slip front is a thin wedge
 (README, validation). That profile is checked against the converged delta-SPH of De Courcy et
 al. (2024) at 30, 60 and 160 mm up the wall, where it agrees within 0.06 rho g H.
 """
@@ -80,15 +80,15 @@ def test_p2_rises_with_the_experiment(metrics):
     """P2 (0.494-0.584 m) rises as the run-up water comes back down the wall: its means over
     t sqrt(g/H) 4.5-5.0 and 5.0-5.5 within 0.05 rho g H of the experiment's (measured at
     H/dx = 40: +0.029, +0.025; at 80: +0.022, +0.014). After the experiment's peak (5.6) its P2
-    falls while ours keeps rising until 6.0: the run-up comes back late, which is what the P2
-    peak below misses by (README, dambreak_convergence.md)."""
+    falls while ours rises until 5.7 (6.0 before the free surface was released of tension,
+    numerics §8): the run-up comes back late (dambreak_80.md)."""
     for t0, t1 in P2_RISE_WINDOWS:
         assert abs(metrics[f"p2_{t0}_{t1}_sim"] - metrics[f"p2_{t0}_{t1}_exp"]) < 0.05, metrics
 
 
 def test_p2_peak(metrics):
-    """P2's peak within 0.1 rho g H of the experiment's 0.24 (0.23 at H/dx = 40 since walls do
-    not pull water at a free surface, numerics §8; 0.41 before, Marrone's delta-SPH 0.32)."""
+    """P2's peak within 0.1 rho g H of the experiment's 0.24 (measured 0.228 at H/dx = 40, 0.260
+    at 80; 0.41 at 40 before the wall rules of numerics §8, Marrone's delta-SPH 0.32)."""
     assert abs(metrics["p2_peak_sim"] - metrics["p2_peak_exp"]) < 0.1, metrics
 
 
