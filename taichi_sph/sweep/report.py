@@ -22,7 +22,6 @@ OVERLAYS = (  # family, columns, unit: the time series every deck sweep overlays
     ("pressure", ("FP1", "BP1"), "Pa"),
     ("green_water", ("V_G",), "m³/m"),
 )
-FILTER_S = 0.02  # s: the transducer filter of the figures and overlays (deck_figures)
 
 
 def _stat(values: np.ndarray, stat: str) -> float:
@@ -122,6 +121,7 @@ def plots(sweep: Sweep, table: list[dict], entries: dict, out: Path) -> list[Pat
     folder = out / "plots"
     folder.mkdir(exist_ok=True)
     made = []
+    window = sweep.slam["filter"]  # s: the same moving average as the figures
     done = [row for row in table if row.get("status") == "done"]
     for family, columns, unit in OVERLAYS:
         series = []
@@ -138,12 +138,12 @@ def plots(sweep: Sweep, table: list[dict], entries: dict, out: Path) -> list[Pat
         fig, axes = plt.subplots(len(columns), 1, figsize=(9, 2.6 * len(columns)), sharex=True)
         for ax, col in zip(np.atleast_1d(axes), columns):
             for label, d in series:
-                ax.plot(d["time"], moving_average(d["time"], d[col], FILTER_S), lw=0.9, label=label)
+                ax.plot(d["time"], moving_average(d["time"], d[col], window), lw=0.9, label=label)
             ax.set_ylabel(f"{col} [{unit}]")
             ax.grid(alpha=0.3)
         np.atleast_1d(axes)[0].legend(fontsize=7)
         np.atleast_1d(axes)[-1].set_xlabel("t [s]")
-        fig.suptitle(f"{sweep.name}: {family} ({1e3 * FILTER_S:.0f} ms moving average)")
+        fig.suptitle(f"{sweep.name}: {family} ({1e3 * window:.0f} ms moving average)")
         fig.tight_layout()
         made.append(folder / f"{family}.png")
         fig.savefig(made[-1], dpi=120)

@@ -37,9 +37,15 @@ from pathlib import Path
 
 import yaml
 
+from taichi_sph.tools import deck_figures
+
 RUN_KEYS = ("case", "start_from", "branch_from", "start_at")  # what a run is, beside overrides
 TOP_KEYS = ("sweep", "description", "set", "stages", "runs", "figures", "plots", "slam")
-SLAM_DEFAULTS = {"impact_load": 100.0, "near": 18.7, "filter": 0.02}  # deck_figures.analyse
+SLAM_DEFAULTS = {  # deck_figures.analyse's
+    "impact_load": deck_figures.IMPACT_LOAD,
+    "near": deck_figures.SLAM_NEAR,
+    "filter": deck_figures.FILTER_S,
+}
 GROUP_KEYS = RUN_KEYS + ("set", "grid", "zip")
 STAGE_KEYS = ("case", "set", "inherit", "start_from", "branch_from", "start_at")
 FIGURE_KEYS = ("name", "family", "column", "stat")

@@ -32,10 +32,16 @@ PAPER["h065_air"] = PAPER["h065"]
 
 
 QUIET_S = 0.5  # s below the impact load that separate two impacts
+FILTER_S = 0.02  # s: the transducer's moving average on pressures and forces
+IMPACT_LOAD = 100.0  # N/m: F_y through this is a slam (a 2 cm head over the 0.5 m deck)
+SLAM_NEAR = 18.7  # s: the focused crest at the deck
 
 
 def analyse(
-    run: Path, window: float = 0.02, impact_load: float = 100.0, slam_near: float | None = 18.7
+    run: Path,
+    window: float = FILTER_S,
+    impact_load: float = IMPACT_LOAD,
+    slam_near: float | None = SLAM_NEAR,
 ) -> dict:
     """The deck figures of one run (keys carry their units). The slam is where the filtered F_y
     rises through `impact_load` [N/m] (a 2 cm head over the 0.5 m deck) after QUIET_S below it;
