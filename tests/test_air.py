@@ -276,7 +276,7 @@ def test_diagnostics_rows_have_every_column_with_or_without_fluid():
         }
 
     for kind in ([0, 0, 0, 0], [2, 2, 2, 2]):
-        row = diagnostics(state(kind), 0.0) + [0] + air_diagnostics(state(kind))
+        row = diagnostics(state(kind), 0.0) + [0, 0] + air_diagnostics(state(kind))
         assert len(row) == len(diagnostic_columns(2)), kind
 
 

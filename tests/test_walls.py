@@ -54,22 +54,25 @@ def ghosts_of(raw):
     cs = C.build(config.resolve(raw))
     a = cs.arrays
     g = a["kind"] == 1
-    return a["pos"][g], a["wall_normal"][g], a["body"][g]
+    return a["pos"][g], a["wall_normal"][g], a["body"][g], a["wall_depth"][g]
 
 
 def test_each_ghost_points_at_an_open_face_of_its_body():
     """A plate on the floor: no ghost points at the buried foot of the plate; the floor ghosts
-    beside the foot point up; a plate 5 dx thick splits its ghosts between its two faces."""
-    x, n, b = ghosts_of(plate_case([0.43, 0.0, 0.53, 0.6], right=0.1))
+    beside the foot point up; a plate 5 dx thick splits its ghosts between its two faces; each
+    ghost's wall_depth is its distance to the face it points at."""
+    x, n, b, d = ghosts_of(plate_case([0.43, 0.0, 0.53, 0.6], right=0.1))
     assert np.allclose(np.linalg.norm(n, axis=1), 1.0)
     foot = (b == 1) & (x[:, 1] > 0.0) & (x[:, 1] < 0.02)  # the plate's bottom row
     assert np.all(np.abs(n[foot, 0]) > 0.99), n[foot]  # sideways, to the water
     left = (b == 1) & (np.abs(x[:, 0] - 0.44) < 1e-9) & (x[:, 1] > 0.02) & (x[:, 1] < 0.5)
     right = (b == 1) & (np.abs(x[:, 0] - 0.52) < 1e-9) & (x[:, 1] > 0.02) & (x[:, 1] < 0.5)
     assert np.allclose(n[left], [-1.0, 0.0]) and np.allclose(n[right], [1.0, 0.0])
+    assert np.allclose(d[left | right], 0.5 * DX)  # the first row: dx/2 behind the face
     floor = (b == 0) & (x[:, 1] < 0) & ((x[:, 0] < 0.35) | (x[:, 0] > 0.6)) & (x[:, 0] > 0.1)
     floor &= x[:, 0] < 1.1  # not the tank's corners
     assert np.allclose(n[floor], [0.0, 1.0])
+    assert np.allclose(d[floor], -x[floor, 1])  # rows at dx/2, 3dx/2, ... under the floor
     # the floor ghosts under the plate's foot push on the plate: they carry its load
     under = (x[:, 1] < 0) & (x[:, 1] > -0.02) & (x[:, 0] > 0.44) & (x[:, 0] < 0.52)
     assert np.all(b[under] == 1), b[under]
@@ -245,3 +248,53 @@ def test_a_thin_sheet_landing_on_a_deck_top_stays_out_of_the_deck(taichi_backend
         inside &= (x[:, 1] < top - 0.5 * dx) & (x[:, 1] > plate[1])
         deepest = max(deepest, int(inside.sum()))
     assert deepest == 0, f"{deepest} particles deeper than dx/2 in the deck"
+
+
+@pytest.mark.parametrize("crossing", ["keep", "return"])
+def test_water_that_got_into_a_deck_is_put_back_on_its_face(taichi_backend, crossing):
+    """Three water particles 0.6-1.1 dx inside a deck's top (what the clearance sweep showed
+    at 19.2 s: green water sliding along inside the top face), moving at 1 m/s along it and
+    0.3 m/s into it. Behind the first ghost row the ghosts mirror a particle and nothing
+    pushes it out: with `keep` they are still inside after 0.1 s. With `return` (the default)
+    each is back on the face after its first step, its velocity into the deck removed, and the
+    wall's pressure keeps it out (never deeper than dx/4; measured 0.03 dx) without
+    flinging it off (numerics §8)."""
+    from taichi_sph.runner.solver import Solver
+
+    dx, top = 0.7 / 25, 0.8685
+    plate = [0.3, top - 0.12, 0.8, top]
+    raw = {
+        "case": {"name": "inside", "end_time": 0.1, "reference_depth": 0.7},
+        "resolution": {"h_over_dx": 25},
+        "physics": {"gravity": [0.0, -G], "u_ref": 2.62},
+        "fluid": [{"name": "sheet", "box": [0.40, top, 0.40 + 3 * dx, top + dx]}],
+        "walls": [
+            {"name": "tank", "type": "tank", "box": [0.0, 0.0, 1.2, 1.2]},
+            {"name": "deck", "type": "rectangle", "box": plate},
+        ],
+        "scheme": {"wall_crossing": crossing},
+        "runtime": {"escaped": "remove"},
+    }
+    cs = C.build(config.resolve(raw))
+    a = cs.arrays
+    fl = np.nonzero(a["kind"] == 0)[0]
+    assert len(fl) == 3
+    a["pos"][fl, 1] = top - np.array([0.6, 0.85, 1.1]) * dx
+    a["vel"][fl] = [1.0, -0.3]
+    s = Solver(cs)
+    depth, speed = [], 0.0
+    while s.t < 0.1:
+        s.step()
+        st = s.state(("pos", "vel", "kind"))
+        x = st["pos"][st["kind"] == 0]
+        speed = max(speed, np.linalg.norm(st["vel"][st["kind"] == 0], axis=1).max())
+        over = (x[:, 0] > plate[0]) & (x[:, 0] < plate[2])
+        depth.append(np.max(np.where(over, top - x[:, 1], -np.inf)) / dx)
+    depth = np.asarray(depth)
+    if crossing == "keep":
+        assert depth[-1] > 0.5, depth[-1]  # the mechanism: still inside the deck
+    else:
+        assert depth[0] <= 1e-9, depth[0]  # on the face after the first step
+        assert depth.max() < 0.25, depth.max()
+        assert speed < 1.5, speed  # started at 1.04 m/s
+        assert s.returned >= 3

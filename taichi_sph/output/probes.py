@@ -461,6 +461,7 @@ def diagnostic_columns(dim: int) -> list[str]:
             "interior_voids",
             "escaped",
             "in_walls",
+            "wall_returns",
             "air_particles",
             "air_mass",
             "air_removed",
@@ -475,7 +476,7 @@ def diagnostic_units(dim: int) -> list[str]:
     return (
         [f"m^3{w}", f"J{w}"]
         + [f"kg m/s{w}"] * dim
-        + ["1/s", "1/s", "kg/m^3", "m/s", "-", "-", "-", "-"]
+        + ["1/s", "1/s", "kg/m^3", "m/s", "-", "-", "-", "-", "-"]
         + ["-", f"kg{w}", "-", "m/s"]
     )
 
@@ -575,7 +576,8 @@ class PaddleMotion(ProbeFamily):
 class Diagnostics(ProbeFamily):
     """Global measures of the fluid (`diagnostics`), at output.diagnostics_interval, and the
     fluid particles that got through a wall (`in_walls`: inside a solid body by more than dx/2,
-    or outside every tank), reported in the log when their number grows."""
+    or outside every tank), reported in the log when their number grows; `wall_returns`: how
+    many times so far fluid was put back on a wall face (numerics §8)."""
 
     name = "diagnostics"
     schedule = "diagnostics"
@@ -600,7 +602,8 @@ class Diagnostics(ProbeFamily):
                 " (diagnostics.csv: in_walls)"
             )
         self.in_walls = n_bad
-        return diagnostics(state, self.void_radius) + [n_bad] + air_diagnostics(state)
+        returned = [n_bad, self.solver.returned]
+        return diagnostics(state, self.void_radius) + returned + air_diagnostics(state)
 
 
 def probe_families(solver, case) -> list:

@@ -136,6 +136,7 @@ class Simulation:
             "t": s.t,
             "steps": s.steps,
             "acc_max": s.acc_max,
+            "wall_returns": s.returned,
             # False in a single-phase run: a branch of it that adds air seeds it at once
             "air_seeded": s.air_seeded,
             "next": self.next,

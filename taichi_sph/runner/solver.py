@@ -76,6 +76,7 @@ class Solver:
         self.air_seeded = False  # set at air.start_time, or by the checkpoint resumed from
         self.remove_escaped = case.runtime["escaped"] == "remove"
         self.escaped = 0  # fluid particles removed so far (runtime.escaped = remove)
+        self.returned = 0  # particle-steps in which fluid was put back on a wall face (§8)
         self.events: list[str] = []  # messages for the log, taken by Simulation
         self.t = 0.0
         self.steps = 0
@@ -160,6 +161,8 @@ class Solver:
             self.rk.stage(s, dt)
         if self.case.scheme.shifting:
             self.shifting.apply()
+        if self.case.scheme.wall_crossing == "return":
+            self.returned += self.boundary.return_crossed_fluid()
         if self.case.scheme.surface_tension == "release":
             self.scheme.release_surface_tension()
         self.acc_max = acc
@@ -183,6 +186,7 @@ class Solver:
         self.n_particles = len(arrays["pos"])
         self.t, self.steps, self.acc_max = meta["t"], meta["steps"], meta["acc_max"]
         self.escaped = int(np.count_nonzero(arrays["kind"] == ESCAPED))
+        self.returned = int(meta.get("wall_returns", 0))
         self._phases_changed(arrays)
         # a checkpoint of a single-phase run (or part) says False: its air is seeded at once
         self.air_seeded = bool(meta.get("air_seeded", False))

@@ -6,7 +6,8 @@ and their pressure is extrapolated from the fluid with the body-acceleration cor
 reads only the fluid on its own face's side (wall_normal, setup.walls), and it holds tension only
 where that face is wetted (numerics §8). With air present every ghost holds two states, one per
 phase, each extrapolated from its own phase only (numerics §13): water next to a wall never feels
-the air's pressure through the wall, nor air the water's.
+the air's pressure through the wall, nor air the water's. Faces are impermeable: fluid that has
+got behind its nearest ghost's plane is put back on the face (`return_crossed_fluid`).
 """
 
 import numpy as np
@@ -125,3 +126,24 @@ class GhostBoundary:
                 wet_sum = wet * (s_half - acc.s_walls)
                 self.ps.p[w], self.ps.rho[w] = self.phase_state(acc, WATER, g_rel, wet_sum)
                 self.ps.p_air[w], self.ps.rho_air[w] = self.phase_state(acc, AIR, g_rel, wet_sum)
+
+    @ti.kernel
+    def return_crossed_fluid(self) -> ti.i32:
+        """Fluid more than dx/2 behind its nearest ghost's face (behind that ghost's row, where
+        the ghosts mirror it and no pressure pushes it out) is put back on the face and loses
+        its velocity into the wall, relative to the wall (numerics §8). Returns the count."""
+        half = 0.5 * self.prm.dx[None]
+        count = 0
+        for i in range(self.ps.n[None]):
+            j = self.ps.nearest_ghost[i]
+            if self.ps.kind[i] == FLUID and j >= 0:
+                n_w = ti.cast(self.ps.wall_normal[j], ti.f64)
+                # signed distance from the face, > 0 on the fluid side
+                s = (self.ps.pos[i] - self.ps.pos[j]).dot(n_w) - self.ps.wall_depth[j]
+                if s < -half and n_w.norm_sqr() > 0.0:
+                    self.ps.pos[i] -= s * n_w
+                    u_n = (self.ps.vel[i] - self.ps.vel[j]).dot(self.ps.wall_normal[j])
+                    if u_n < 0.0:
+                        self.ps.vel[i] -= u_n * self.ps.wall_normal[j]
+                    count += 1
+        return count

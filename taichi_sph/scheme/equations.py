@@ -88,6 +88,8 @@ class DeltaPlusScheme:
             shift_sum=vec,
             wall_dir=vec,
             held=ti.i32,
+            near_d2=real,
+            near_j=ti.i32,
         )
 
     @ti.func
@@ -188,6 +190,8 @@ class DeltaPlusScheme:
         if kind == GHOST:
             p_j, _ = self.ps.ghost_state(j, acc.phase)
             acc.wall_dir += gw * v_j
+            if d2 < acc.near_d2:
+                acc.near_d2, acc.near_j = d2, j
             if self.ps.behind(j, r_ji):
                 # the ghost's state is for the other side: it mirrors i (numerics §8)
                 p_j, rho_j = acc.p_i, acc.rho_i
@@ -247,6 +251,8 @@ class DeltaPlusScheme:
                     shift_sum=zero,
                     wall_dir=zero,
                     held=0,
+                    near_d2=4.0 * h * h,
+                    near_j=-1,
                 )
                 self.grid.for_each_neighbour(i, xi, 4.0 * h * h, self.right_hand_side_pair, acc)
                 alpha_i, delta_i = self.damping.coefficients(xi, alpha, delta)  # numerics §6
@@ -267,6 +273,7 @@ class DeltaPlusScheme:
                     and (self.ps.fs[i] == 1 or (acc.in_sf == 1 and acc.held == 0)),
                     ti.i32,
                 )
+                self.ps.nearest_ghost[i] = acc.near_j  # the face it must not cross (§8)
                 self.ps.drho[i] = acc.drho_cont + delta_i * h * c0 * acc.drho_diff
                 self.ps.dvel[i] = accel
                 ti.atomic_max(self.acc_max[None], accel.norm())

@@ -41,10 +41,11 @@ PERSISTENT = (
     "pos_init",
     "pid",
     "wall_normal",
+    "wall_depth",
 )
 # a ghost's face (setup.walls); a store loaded without it extrapolates from every side and
 # never treats a ghost as dry
-WALL_GEOMETRY = ("wall_normal",)
+WALL_GEOMETRY = ("wall_normal", "wall_depth")
 
 
 @ti.data_oriented
@@ -70,6 +71,7 @@ class Particles:
         self.pos_init = vec64.field(shape=cap)  # ghost reference position (body at rest)
         self.pid = ti.field(ti.i32, cap)  # original index, stable across reordering
         self.wall_normal = vec.field(shape=cap)  # ghost: unit vector toward its face's fluid side
+        self.wall_depth = ti.field(real, cap)  # ghost: distance to that face [m]
         # derived each stage
         self.p = ti.field(real, cap)  # fluid: its pressure; ghost: the water state (numerics §8)
         self.p_air = ti.field(real, cap)  # ghost: the air state, from the air only
@@ -81,6 +83,7 @@ class Particles:
         self.fs = ti.field(ti.i32, cap)  # 1 = free-surface particle
         self.n_fluid_nb = ti.field(ti.i32, cap)
         self.tension_free = ti.field(ti.i32, cap)  # 1: water at a free surface (numerics §8)
+        self.nearest_ghost = ti.field(ti.i32, cap)  # fluid: its nearest ghost, -1 none (§8)
         self.drho = ti.field(real, cap)
         self.dvel = vec.field(shape=cap)
         self.shift = vec.field(shape=cap)

@@ -96,6 +96,7 @@ def seed(region: AirRegion, state: dict, case, t: float, through_walls) -> tuple
         "pos_init": pts.copy(),
         "pid": int(state["pid"].max()) + 1 + np.arange(n, dtype=np.int32),
         "wall_normal": np.zeros((n, dim)),
+        "wall_depth": np.zeros(n),
     }
     out = {}
     for k, v in state.items():

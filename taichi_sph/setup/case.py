@@ -61,6 +61,7 @@ class Scheme:
     shift_at_walls: str
     interface_pressure: str = "sum"  # numerics §13
     surface_tension: str = "release"  # numerics §8
+    wall_crossing: str = "return"  # numerics §8
 
 
 @dataclass
@@ -288,7 +289,7 @@ def _fluid_block(
 
 def _particle_arrays(cfg, dx, dim, phases, g_abs, walls) -> dict:
     """Host arrays of every particle, fluid first, then ghosts (the persistent fields)."""
-    ghosts, bodies, normals, solids = walls
+    ghosts, bodies, normals, depths, solids = walls
     blocks = [
         _fluid_block(f, blk, dx, dim, phases, g_abs, ghosts, solids)
         for f, blk in enumerate(cfg["fluid"])
@@ -307,6 +308,7 @@ def _particle_arrays(cfg, dx, dim, phases, g_abs, walls) -> dict:
         "phase": np.concatenate([fphase, np.zeros(ng, int)]).astype(np.int32),
         "body": np.concatenate([np.full(nf, -1), bodies]).astype(np.int32),
         "wall_normal": np.concatenate([np.zeros((nf, dim)), normals]),
+        "wall_depth": np.concatenate([np.zeros(nf), depths]),
     }
     arrays["pos_init"] = arrays["pos"].copy()
     arrays["pid"] = np.arange(nf + ng, dtype=np.int32)
@@ -362,6 +364,7 @@ def _scheme(cfg: dict, h: float, dx: float, mach: float) -> Scheme:
         shift_at_walls=s["shift_at_walls"],
         interface_pressure=s["interface_pressure"],
         surface_tension=s["surface_tension"],
+        wall_crossing=s["wall_crossing"],
     )
 
 

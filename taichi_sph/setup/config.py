@@ -291,6 +291,10 @@ SCHEMA = Section({
                                " (a free surface is at p = 0; SPHinXsys's free-surface density"
                                " rule), keep = it holds what continuity gives (numerics §8)",
                                "str", choices=("release", "keep")),
+        "wall_crossing": Key("return", "-", "fluid that got more than dx/2 through a wall face"
+                             " (behind its nearest ghost's row): return = it is put back on the"
+                             " face and loses its velocity into the wall, keep = it is left"
+                             " there (numerics §8)", "str", choices=("return", "keep")),
         "interface_pressure": Key("sum", "-", "pressure of a water-air pair: sum = p_i + p_j (stable;"
                                   " the air feels the water's interface pressure), density_weighted"
                                   " = Hu & Adams 2006 (hydrostatics right; unstable in a dam break),"

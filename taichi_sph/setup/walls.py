@@ -2,7 +2,8 @@
 
 Each wall gives lattice layers of ghosts behind its faces. Every ghost also carries the face it
 stands for:
-- `wall_normal`: the unit vector from the ghost to the nearest open point of its body's faces.
+- `wall_normal`: the unit vector from the ghost to the nearest open point of its body's faces,
+  and `wall_depth`, the distance to that point (fluid that crosses the face is returned to it).
   Its pressure is extrapolated only from fluid on that side (numerics §8), so a plate thinner
   than the kernel support keeps different pressures on its two faces.
   The same half of its support, filled with fluid or walls, tells a wetted face (which may
@@ -58,10 +59,10 @@ def rectangle_ghosts(box, layers: int, dx: float, dim: int) -> np.ndarray:
 
 def polyline_ghosts(points, side: str, layers: int, dx: float):
     """Layers offset from a 2D polyline on one side, convex corners filled by arcs:
-    (positions, unit normals toward the fluid side)."""
+    (positions, unit normals toward the fluid side, distances to the line)."""
     pts = np.asarray(points, float)
     sign = -1.0 if side == "right" else 1.0
-    out, out_n, normals = [], [], []
+    out, out_n, out_d, normals = [], [], [], []
     for a, b in zip(pts[:-1], pts[1:]):
         t = b - a
         length = np.linalg.norm(t)
@@ -73,6 +74,7 @@ def polyline_ghosts(points, side: str, layers: int, dx: float):
         for k in range(layers):
             out.append(a + np.outer(s, t) + (k + 0.5) * dx * nrm)
             out_n.append(np.tile(-nrm, (m, 1)))
+            out_d.append(np.full(m, (k + 0.5) * dx))
     for v, n0, n1 in zip(pts[1:-1], normals[:-1], normals[1:]):
         a0, a1 = math.atan2(n0[1], n0[0]), math.atan2(n1[1], n1[0])
         turn = (a1 - a0 + math.pi) % (2 * math.pi) - math.pi
@@ -84,14 +86,15 @@ def polyline_ghosts(points, side: str, layers: int, dx: float):
                 radial = np.array([math.cos(ang), math.sin(ang)])
                 out.append((v + rad * radial)[None, :])
                 out_n.append(-radial[None, :])
-    allp, alln = np.concatenate(out), np.concatenate(out_n)
+                out_d.append(np.array([rad]))
+    allp, alln, alld = np.concatenate(out), np.concatenate(out_n), np.concatenate(out_d)
     # drop points that crowd one another at concave corners
     keep = np.ones(len(allp), bool)
     tree = cKDTree(allp)
     for i, j in sorted(tree.query_pairs(0.5 * dx)):
         if keep[i] and keep[j]:
             keep[j] = False
-    return allp[keep], alln[keep]
+    return allp[keep], alln[keep], alld[keep]
 
 
 class Faces:
@@ -157,7 +160,7 @@ class Faces:
 def _nearest_open(x, b: int, claim: list, faces: dict, eps: float, spacing: float):
     """For each point of wall b: the nearest open point over the faces of the walls in `claim`
     (a face foot when it is open, else the nearest open face sample), as a unit normal (ties, a
-    corner, give the mean direction) and the wall it belongs to. Open: not within
+    corner, give the mean direction), its distance and the wall it belongs to. Open: not within
     eps of any other wall's solid."""
     n = len(x)
     best_d = np.full(n, np.inf)
@@ -200,26 +203,27 @@ def _nearest_open(x, b: int, claim: list, faces: dict, eps: float, spacing: floa
     flat = np.linalg.norm(tie, axis=1) < 0.5
     tie[flat] = best_v[flat] / np.maximum(best_d[flat], 1e-300)[:, None]
     normal = tie / np.maximum(np.linalg.norm(tie, axis=1), 1e-300)[:, None]
-    return normal, best_b
+    return normal, best_d, best_b
 
 
 def build_ghosts(cfg: dict, dx: float, dim: int, fixed: list[bool]):
-    """Ghosts of every wall of the config: positions, body index, wall_normal, and
+    """Ghosts of every wall of the config: positions, body index, wall_normal, wall_depth and
     the solid boxes (no fluid is placed inside them). `fixed[b]`: wall b never moves."""
-    pts, body, normal, faces = [], [], [], {}
+    pts, body, normal, depth, faces = [], [], [], [], {}
     for b, w in enumerate(cfg["walls"]):
         if w["type"] == "polyline":
-            p, n = polyline_ghosts(w["points"], w["side"], w["layers"], dx)
+            p, n, d = polyline_ghosts(w["points"], w["side"], w["layers"], dx)
         elif w["type"] == "tank":
             p = tank_ghosts(w["box"], w["layers"], w["lid"], dx, dim)
-            n = np.zeros_like(p)
+            n, d = np.zeros_like(p), np.zeros(len(p))
             faces[b] = Faces("tank", w["box"], w["lid"], dim, w["layers"] * dx)
         else:
             p = rectangle_ghosts(w["box"], w["layers"], dx, dim)
-            n = np.zeros_like(p)
+            n, d = np.zeros_like(p), np.zeros(len(p))
             faces[b] = Faces("rectangle", w["box"], False, dim, 0.0)
         pts.append(p)
         normal.append(n)
+        depth.append(d)
         body.append(np.full(len(p), b))
     eps, spacing = 0.25 * dx, 0.25 * dx if dim == 2 else 0.5 * dx
     for b in faces:
@@ -230,10 +234,12 @@ def build_ghosts(cfg: dict, dx: float, dim: int, fixed: list[bool]):
                 keep = ~np.any([f.filled(pts[b], dx) for f in earlier], axis=0)
                 pts[b], body[b] = pts[b][keep], body[b][keep]
             claim = [c for c in faces if fixed[c]]
-        normal[b], body[b] = _nearest_open(pts[b], b, claim, faces, eps, spacing)
+        normal[b], depth[b], body[b] = _nearest_open(pts[b], b, claim, faces, eps, spacing)
     if not pts:
-        return np.zeros((0, dim)), np.zeros(0, int), np.zeros((0, dim)), []
+        return np.zeros((0, dim)), np.zeros(0, int), np.zeros((0, dim)), np.zeros(0), []
     ghosts, bodies = np.concatenate(pts), np.concatenate(body)
-    normals = np.concatenate(normal)
+    normals, depths = np.concatenate(normal), np.concatenate(depth)
+    # a ghost with no open face (buried in a junction) reads inf: it returns nothing
+    depths[~np.isfinite(depths)] = 0.0
     solids = [split_box(w["box"], dim) for w in cfg["walls"] if w["type"] == "rectangle"]
-    return ghosts, bodies, normals, solids
+    return ghosts, bodies, normals, depths, solids
