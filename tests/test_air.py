@@ -178,6 +178,30 @@ def test_air_is_seeded_at_start_time_after_a_checkpoint_and_survives_a_resume(tm
     assert d["time"][-1] > 0.369 and d["air_particles"][-1] == 128
 
 
+def test_a_checkpoint_from_before_ghost_faces_resumes_with_its_seeded_air(tmp_path):
+    """A checkpoint written before ghosts carried wall_normal and wall_depth takes them from
+    the case by particle id; the air seeded during that run has ids the case does not hold and
+    gets no face (the main job's 19.05 s checkpoint failed with an IndexError before)."""
+    res, run = simulate(dict(TANK, case=dict(TANK["case"], end_time=0.31)), tmp_path, "old")
+    assert res.returncode == 0, res.stderr
+    ckpt = sorted(run.glob("checkpoints/ckpt_*.npz"))[-1]
+    with np.load(ckpt) as data:
+        arrays = {k: data[k] for k in data.files}
+    faces = {k: arrays.pop(k) for k in ("wall_normal", "wall_depth")}
+    np.savez(ckpt, **arrays)
+    res = subprocess.run(
+        [sys.executable, "-m", "taichi_sph.simulate", str(tmp_path / "old.yaml"),
+         "--out", str(run), "--resume", "--end-time", "0.32"],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert res.returncode == 0, res.stderr
+    with np.load(sorted(run.glob("checkpoints/ckpt_*.npz"))[-1]) as data:
+        order = np.argsort(data["pid"])
+        assert np.count_nonzero(data["phase"] == 1) == 128
+        for k, v in faces.items():
+            assert np.array_equal(data[k][order], v[np.argsort(arrays["pid"])]), k
+
+
 def test_a_branch_adds_air_to_a_single_phase_precursor(tmp_path):
     """--branch-from may add the air section: the branch seeds at its start and equals the
     run that had the air from the beginning."""

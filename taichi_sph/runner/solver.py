@@ -181,7 +181,7 @@ class Solver:
     def load_state(self, arrays: dict, meta: dict) -> None:
         for name in WALL_GEOMETRY:  # a checkpoint written before ghosts carried their faces
             if name not in arrays:
-                arrays[name] = self.case.arrays[name][arrays["pid"]]
+                arrays[name] = self._from_case(name, arrays["pid"])
         self.ps.load(arrays)
         self.n_particles = len(arrays["pos"])
         self.t, self.steps, self.acc_max = meta["t"], meta["steps"], meta["acc_max"]
@@ -190,6 +190,15 @@ class Solver:
         self._phases_changed(arrays)
         # a checkpoint of a single-phase run (or part) says False: its air is seeded at once
         self.air_seeded = bool(meta.get("air_seeded", False))
+
+    def _from_case(self, name: str, pid: np.ndarray) -> np.ndarray:
+        """Field `name` of the particles `pid` as the case builds it; particles the case does
+        not hold (air seeded during the run, numerics §13: fluid, no face) read zeros."""
+        ref = self.case.arrays[name]
+        out = np.zeros((len(pid),) + ref.shape[1:], ref.dtype)
+        known = pid < len(ref)
+        out[known] = ref[pid[known]]
+        return out
 
     def _describe_bad(self, i: int, t: float) -> str:
         ps = self.ps
