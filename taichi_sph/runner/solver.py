@@ -63,6 +63,7 @@ class Solver:
             eos_floor=sch.eos_floor,
             shift_at_walls=sch.shift_at_walls,
             interface_pressure=sch.interface_pressure,
+            isolated_pairs=sch.isolated_pairs,
         )
         self.grid = CellGrid(self.ps, case.domain_lo, case.domain_hi, 2.0 * case.h)  # support 2h
         self.boundary = GhostBoundary(self.ps, self.grid, case.motions, self.prm)

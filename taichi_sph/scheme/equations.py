@@ -90,6 +90,8 @@ class DeltaPlusScheme:
             held=ti.i32,
             near_d2=real,
             near_j=ti.i32,
+            lone_pgw=vec,
+            lone_gw=vec,
         )
 
     @ti.func
@@ -120,7 +122,8 @@ class DeltaPlusScheme:
     def release_surface_tension(self):
         """rho_i = max(rho_i, rho0) for water at a free surface after the step (numerics §8): on
         the surface itself, and in S_F unless a wetted wall holds it in tension (suction); not at
-        the interface with air, whose pressure the water must follow."""
+        the interface with air, whose pressure the water must follow (with isolated_pairs: both,
+        except an isolated particle: a droplet)."""
         for i in range(self.ps.n[None]):
             if self.ps.kind[i] == FLUID and self.ps.tension_free[i] == 1:
                 self.ps.rho[i] = ti.max(self.ps.rho[i], self.ps.rho0[WATER])
@@ -197,6 +200,10 @@ class DeltaPlusScheme:
                 p_j, rho_j = acc.p_i, acc.rho_i
                 if d < 1.5 * self.prm.dx[None]:  # a near ghost, not a thin body's far face
                     acc.in_wall = 1
+        if kind != GHOST and self.ps.n_fluid_nb[j] < self.prm.isolated_count[None]:
+            # j is isolated: the pair may take max(p, 0) on i's side too (numerics §8)
+            acc.lone_pgw += ti.min(p_j, 0.0) * gw * v_j
+            acc.lone_gw += gw * v_j
         acc.drho_cont += continuity(acc.rho_i, u_ji, gw, v_j)
         acc.sum_pgw += p_j * gw * v_j
         acc.tension_pgw += ti.min(p_j, 0.0) * gw * v_j
@@ -253,6 +260,8 @@ class DeltaPlusScheme:
                     held=0,
                     near_d2=4.0 * h * h,
                     near_j=-1,
+                    lone_pgw=zero,
+                    lone_gw=zero,
                 )
                 self.grid.for_each_neighbour(i, xi, 4.0 * h * h, self.right_hand_side_pair, acc)
                 alpha_i, delta_i = self.damping.coefficients(xi, alpha, delta)  # numerics §6
@@ -264,13 +273,23 @@ class DeltaPlusScheme:
                 # pulls water at the free surface or water that got into it
                 if acc.isolated == 1:
                     grad_p -= acc.tension_pgw + ti.min(p_i, 0.0) * acc.sum_gw
-                elif (acc.in_sf == 1 and ph == WATER) or acc.in_wall == 1:
-                    grad_p -= acc.wall_tension + ti.min(p_i, 0.0) * acc.wall_dir
+                else:
+                    # pairs with isolated neighbours, as theirs (scheme.isolated_pairs: both)
+                    if self.prm.lone_pairs[None] == 1 and not use_difference:
+                        grad_p -= acc.lone_pgw + ti.min(p_i, 0.0) * acc.lone_gw
+                    if (acc.in_sf == 1 and ph == WATER) or acc.in_wall == 1:
+                        grad_p -= acc.wall_tension + ti.min(p_i, 0.0) * acc.wall_dir
                 accel = g - grad_p / rho_i + alpha_i * h * c0 * rho0 / rho_i * acc.visc
+                # with isolated_pairs: both, a droplet holds no tension next to air either (§8)
                 self.ps.tension_free[i] = ti.cast(
                     ph == WATER
-                    and acc.interface == 0
-                    and (self.ps.fs[i] == 1 or (acc.in_sf == 1 and acc.held == 0)),
+                    and (
+                        (self.prm.lone_pairs[None] == 1 and acc.isolated == 1 and acc.held == 0)
+                        or (
+                            acc.interface == 0
+                            and (self.ps.fs[i] == 1 or (acc.in_sf == 1 and acc.held == 0))
+                        )
+                    ),
                     ti.i32,
                 )
                 self.ps.nearest_ghost[i] = acc.near_j  # the face it must not cross (§8)

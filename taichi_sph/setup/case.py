@@ -62,6 +62,7 @@ class Scheme:
     interface_pressure: str = "sum"  # numerics §13
     surface_tension: str = "release"  # numerics §8
     wall_crossing: str = "return"  # numerics §8
+    isolated_pairs: str = "own"  # numerics §8
 
 
 @dataclass
@@ -365,6 +366,7 @@ def _scheme(cfg: dict, h: float, dx: float, mach: float) -> Scheme:
         interface_pressure=s["interface_pressure"],
         surface_tension=s["surface_tension"],
         wall_crossing=s["wall_crossing"],
+        isolated_pairs=s["isolated_pairs"],
     )
 
 
