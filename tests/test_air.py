@@ -189,11 +189,8 @@ def test_a_checkpoint_from_before_ghost_faces_resumes_with_its_seeded_air(tmp_pa
         arrays = {k: data[k] for k in data.files}
     faces = {k: arrays.pop(k) for k in ("wall_normal", "wall_depth")}
     np.savez(ckpt, **arrays)
-    res = subprocess.run(
-        [sys.executable, "-m", "taichi_sph.simulate", str(tmp_path / "old.yaml"),
-         "--out", str(run), "--resume", "--end-time", "0.32"],
-        capture_output=True, text=True,
-    )  # fmt: skip
+    cfg = dict(TANK, case=dict(TANK["case"], end_time=0.31))
+    res, _ = simulate(cfg, tmp_path, "old", "--resume", "--end-time", "0.32")
     assert res.returncode == 0, res.stderr
     with np.load(sorted(run.glob("checkpoints/ckpt_*.npz"))[-1]) as data:
         order = np.argsort(data["pid"])
