@@ -63,7 +63,7 @@ class Solver:
             eos_floor=sch.eos_floor,
             shift_at_walls=sch.shift_at_walls,
             interface_pressure=sch.interface_pressure,
-            isolated_pairs=sch.isolated_pairs,
+            isolated_pairs=case.lone_pairs,
         )
         self.grid = CellGrid(self.ps, case.domain_lo, case.domain_hi, 2.0 * case.h)  # support 2h
         self.boundary = GhostBoundary(self.ps, self.grid, case.motions, self.prm)
@@ -137,6 +137,7 @@ class Solver:
         fluid = state["kind"] == FLUID
         self.case.set_phases_present(np.unique(state["phase"][fluid]))
         self.prm.shift_prefactor[None] = self.case.shift_prefactor
+        self.prm.lone_pairs[None] = int(self.case.lone_pairs == "both")
 
     def begin_step(self) -> None:
         """Stage-1 evaluation at the current time (probes and snapshots read this state)."""

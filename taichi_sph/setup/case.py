@@ -62,7 +62,7 @@ class Scheme:
     interface_pressure: str = "sum"  # numerics §13
     surface_tension: str = "release"  # numerics §8
     wall_crossing: str = "return"  # numerics §8
-    isolated_pairs: str = "own"  # numerics §8
+    isolated_pairs: str = "auto"  # numerics §8; resolved by Case.lone_pairs  # numerics §8
 
 
 @dataclass
@@ -118,6 +118,15 @@ class Case:
         shift (a shift per step would diffuse the particles 14 times faster per second)."""
         c_dt = max(self.c_max, self.c_interface or 0.0)
         return self.scheme.shift_prefactor * self.phases[WATER].c0 / c_dt
+
+    @property
+    def lone_pairs(self) -> str:
+        """scheme.isolated_pairs resolved for the phases now in the flow: auto = both with
+        water and air, own in single phase (numerics §8)."""
+        rule = self.scheme.isolated_pairs
+        if rule == "auto":
+            rule = "both" if self.c_interface is not None else "own"
+        return rule
 
     def set_phases_present(self, present) -> None:
         """c_max and c_{g-w} of the phases now in the flow (the air arrives at

@@ -295,11 +295,13 @@ SCHEMA = Section({
                              " (behind its nearest ghost's row): return = it is put back on the"
                              " face and loses its velocity into the wall, keep = it is left"
                              " there (numerics §8)", "str", choices=("return", "keep")),
-        "isolated_pairs": Key("own", "-", "the max(p, 0) of an isolated particle's pairs: own ="
+        "isolated_pairs": Key("auto", "-", "the max(p, 0) of an isolated particle's pairs: own ="
                               " on its own side; both = on both sides (equal and opposite), and"
-                              " an isolated water particle next to air is released of tension"
-                              " (numerics §8; measured on the main job's late blow-up,"
-                              " docs/validation.md)", "str", choices=("own", "both")),
+                              " an isolated water particle next to air is released of tension;"
+                              " auto = both while water and air are both present, own in single"
+                              " phase (numerics §8; measured on the main job's late blow-up and"
+                              " the dam break, docs/validation.md)", "str",
+                              choices=("auto", "own", "both")),
         "interface_pressure": Key("sum", "-", "pressure of a water-air pair: sum = p_i + p_j (stable;"
                                   " the air feels the water's interface pressure), density_weighted"
                                   " = Hu & Adams 2006 (hydrostatics right; unstable in a dam break),"
