@@ -1,6 +1,7 @@
 """Particle-steps per second of the full delta+ RK4 step (neighbour search, ghosts, RHS, shifting).
 
 python -m benchmarks.particles_per_second [--arch cpu] [--sizes 10000,40000,160000] [--steps N]
+                                          [--precision f64|f32] [--positions f64|cell|f32]
                                           [--case CASE.yaml] [--json PATH] [--profile]
 Runs the Buchner dam break (or --case, e.g. configs/hydrostatic_3d.yaml for a 3D figure) scaled to
 about each particle count (fluid and ghosts), warms up (compiles), then times `steps` full steps.
@@ -81,6 +82,9 @@ def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--arch", default="cpu")
     ap.add_argument("--precision", default="f64", choices=("f32", "f64"))
+    ap.add_argument(
+        "--positions", default="f64", choices=("f64", "cell", "f32"), help="runtime.positions"
+    )
     ap.add_argument("--sizes", default="10000,40000,160000")
     ap.add_argument("--steps", type=int, default=50)
     ap.add_argument("--warmup", type=int, default=5)
@@ -107,7 +111,11 @@ def main(argv=None):
 
     records = []
     for target in [int(s) for s in a.sizes.split(",")]:
-        cfg = load_case(a.case, [f"resolution.h_over_dx={resolution_for(a.case, target):.3f}"])
+        sets = [
+            f"resolution.h_over_dx={resolution_for(a.case, target):.3f}",
+            f"runtime.positions={a.positions}",
+        ]
+        cfg = load_case(a.case, sets)
         solver = Solver(case_mod.build(cfg), info["precision"])
         c0 = time.perf_counter()
         for _ in range(a.warmup):
@@ -135,6 +143,7 @@ def main(argv=None):
             "compile_s": compile_s,
             "arch": info["arch"],
             "precision": info["precision"],
+            "positions": a.positions,
             "bytes_per_particle": bytes_per_particle(solver),
             "kernels_compiled": compiled_kernels(),
         }
@@ -148,9 +157,10 @@ def main(argv=None):
         )
         if a.profile:
             print_profile(wall)
-    print(f"total {time.perf_counter() - t0:.1f} s on {info['arch']} ({info['precision']})")
-    if a.json:
-        Path(a.json).write_text(json.dumps(records, indent=2) + "\n")
+        if a.json:  # after every size: a run stopped by a time limit keeps what it measured
+            Path(a.json).write_text(json.dumps(records, indent=2) + "\n")
+    where = f"{info['arch']} ({info['precision']} fields, {a.positions} positions)"
+    print(f"total {time.perf_counter() - t0:.1f} s on {where}")
     return 0
 
 

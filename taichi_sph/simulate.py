@@ -281,7 +281,8 @@ def _run_record(args, cfg: dict, public_cfg: dict, case, info: dict, run_json: P
 def _announce(cfg: dict, case, info: dict, started, branch, meta) -> None:
     print(
         f"taichi_sph {__version__}: {cfg['case']['name']} on {info['arch']}, "
-        f"{info['precision']} fields, f64 positions; {case.counts['fluid']} fluid + "
+        f"{info['precision']} fields, {case.runtime['positions']} positions; "
+        f"{case.counts['fluid']} fluid + "
         f"{case.counts['ghost']} ghost particles, dx = {case.dx:.5g} m, "
         f"c0 = {case.phases[0].c0:.4g} m/s",
         file=sys.stderr,

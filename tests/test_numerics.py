@@ -1,9 +1,10 @@
-"""Kernel, neighbour search, float64 positions and the EOS: unit checks against exact answers."""
+"""Kernel, neighbour search, positions and the EOS: unit checks against exact answers."""
 
 import numpy as np
 import pytest
 import taichi as ti
 
+from conftest import ROOT
 from taichi_sph.scheme import eos
 from taichi_sph.scheme import kernel as K
 
@@ -29,23 +30,20 @@ def test_tait_eos_round_trip():
     assert p[1] == 0.0 and p[0] < 0 < p[2]
 
 
-@pytest.fixture()
-def small_store(taichi_backend):
-    from taichi_sph.scheme.particles import Particles
-
-    return Particles(2, 600, ti.f64)
-
-
-@pytest.mark.parametrize("dim, reach", [(2, 1), (2, 2), (2, 3), (3, 2)])
-def test_cell_grid_finds_exactly_the_brute_force_pairs(taichi_backend, dim, reach):
-    """Cells 2h / reach wide (the solver uses reach 2) see every pair within 2h, and no other."""
-    from taichi_sph.scheme.neighbours import CellGrid
+@pytest.mark.parametrize(
+    "dim, reach, positions",
+    [(2, 1, "f64"), (2, 2, "f64"), (2, 3, "f64"), (3, 2, "f64"), (2, 2, "cell"), (3, 2, "cell")],
+)
+def test_cell_grid_finds_exactly_the_brute_force_pairs(taichi_backend, dim, reach, positions):
+    """Cells 2h / reach wide (the solver uses reach 2) see every pair within 2h, and no other;
+    with positions held as cell + offset (numerics §7) too."""
+    from taichi_sph.scheme.neighbours import CellGrid, grid_frame
     from taichi_sph.scheme.particles import Particles
 
     rng = np.random.default_rng(1)
     n, h = 500, 0.05 if dim == 2 else 0.1
     pos = rng.uniform(0, 1, (n, dim))
-    ps = Particles(dim, 600, ti.f64)
+    ps = Particles(dim, 600, ti.f64, positions, grid_frame([0] * dim, 2 * h, reach))
     ps.load(
         {
             "pos": pos,
@@ -72,14 +70,14 @@ def test_cell_grid_finds_exactly_the_brute_force_pairs(taichi_backend, dim, reac
     def count():
         for i in range(ps.n[None]):
             acc = Count(m=0)
-            grid.for_each_neighbour(i, ps.pos[i], 4 * h * h, count_pair, acc)
+            grid.around(i, 4 * h * h, count_pair, acc)
             counts[i] = acc.m
 
     assert grid.build() == -1
     grid.reorder()
     count()
     got = counts.to_numpy()[:n]
-    p = ps.pos.to_numpy()[:n]
+    p = ps.snapshot(("pos",))["pos"]
     d = np.linalg.norm(p[:, None] - p[None], axis=2)
     want = (d < 2 * h).sum(1) - 1
     np.testing.assert_array_equal(got, want)
@@ -88,11 +86,15 @@ def test_cell_grid_finds_exactly_the_brute_force_pairs(taichi_backend, dim, reac
     np.testing.assert_allclose(np.sort(p[:, 0]), np.sort(pos[:, 0]))
 
 
-def test_float64_positions_keep_small_displacements_far_from_the_origin(small_store):
-    """numerics §7: at x = 20 m an f32 position cannot hold one RK stage's displacement."""
+@pytest.mark.parametrize("positions", ["f64", "cell", "f32"])
+def test_positions_keep_small_displacements_far_from_the_origin(taichi_backend, positions):
+    """numerics §7: at x = 20 m a plain f32 position cannot hold one RK stage's displacement;
+    float64 and the cell form (integer cell, f32 offset) can."""
     from taichi_sph.scheme.integrator import RK4
+    from taichi_sph.scheme.neighbours import grid_frame
+    from taichi_sph.scheme.particles import Particles
 
-    ps = small_store
+    ps = Particles(2, 600, ti.f64, positions, grid_frame([0.0, 0.0], 0.04))
     n = 1
     x0 = np.array([[20.0, 1.0]])
     ps.load(
@@ -114,12 +116,14 @@ def test_float64_positions_keep_small_displacements_far_from_the_origin(small_st
         rk.begin()
         for s in range(4):
             rk.stage(s, dt)
-    x = ps.pos.to_numpy()[0, 0]
-    assert abs((x - 20.0) - steps * dt * 1e-3) < 1e-12
-    x32 = np.float32(20.0)
-    for _ in range(steps):
-        x32 = np.float32(x32 + np.float32(dt * 1e-3))
-    assert x32 == np.float32(20.0)  # float32 would not have moved at all
+        ps.rebase()
+    moved = ps.snapshot(("pos",))["pos"][0, 0] - 20.0
+    if positions == "f32":
+        assert moved == 0.0  # 1e-7 m per step is below half of float32's 1.9e-6 m at 20 m
+    else:
+        # f64: round-off; cell: the f32 offset within a 0.02 m cell resolves 2e-9 m
+        tol = 1e-12 if positions == "f64" else 2e-3 * steps * dt * 1e-3
+        assert abs(moved - steps * dt * 1e-3) < tol
 
 
 def test_damping_region_ramps_alpha_and_delta_and_leaves_the_rest_alone(taichi_backend):
@@ -177,3 +181,30 @@ def test_absorber_given_as_a_viscosity_keeps_nu_at_every_resolution():
         assert abs(a * h * c0 / 8.0 - 0.05) < 1e-15
         assert region_alpha(by_alpha, 2, h, c0) == 0.6
     assert abs(region_alpha(by_nu, 3, 0.02, c0) * 0.02 * c0 / 10.0 - 0.05) < 1e-15
+
+
+@pytest.mark.parametrize("positions", ["cell", "f32"])
+def test_a_slow_drift_at_the_far_end_of_a_flume_moves_with_cell_positions(tmp_path, positions):
+    """numerics §7, the flume precision check: a patch drifting at 2 mm/s 20 m from the
+    origin at H/dx = 200 (tests/cases/drifting_patch.yaml) moves by u t with the cell form
+    (f64 on this run moved 9.9752e-5 m against u t = 9.9760e-5 m: the patch's own spreading);
+    with plain f32 positions it does not move at all."""
+    from taichi_sph.output.writers import load_checkpoint
+    from taichi_sph.simulate import main
+
+    out = tmp_path / positions
+    args = [str(ROOT / "tests/cases/drifting_patch.yaml"), "--out", str(out), "--quiet"]
+    assert main(args + ["--set", f"runtime.positions={positions}"]) == 0
+    end, meta = load_checkpoint(out / "checkpoints")
+    first = sorted((out / "checkpoints").glob("ckpt_*.npz"))[0]  # halfway
+    with np.load(first) as data:
+        mid = {k: data[k] for k in ("pos", "pid")}
+    steps_mid = int(first.stem.split("_")[1])
+    dt = meta["t"] / meta["steps"]  # constant: the CFL limit
+    ia, ib = np.argsort(mid["pid"]), np.argsort(end["pid"])
+    moved = (end["pos"][ib, 0] - mid["pos"][ia, 0]).mean()
+    expected = 0.002 * dt * (meta["steps"] - steps_mid)
+    if positions == "f32":
+        assert abs(moved) < 0.1 * expected
+    else:
+        assert abs(moved / expected - 1) < 1e-3

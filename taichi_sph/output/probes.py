@@ -115,7 +115,7 @@ class PointSampler:
             acc = self.PointSums(
                 s=ti.Vector.zero(self.ps.real, self.ps.dim + 2), water_only=self.water_only[q]
             )
-            self.grid.for_each_neighbour(-1, self.points[q], 4.0 * h * h, self.sample_pair, acc)
+            self.grid.around_point(self.points[q], 4.0 * h * h, self.sample_pair, acc)
             self.sums[q] = acc.s
 
     def sample(self) -> np.ndarray:
@@ -343,10 +343,10 @@ class BodyForces(ProbeFamily):
             self.reaction[b] = ti.Vector.zero(ti.f64, self.ps.dim)
         for i in range(self.ps.n[None]):
             if self.ps.kind[i] == FLUID:
-                x, p_i, fs_i = self.ps.pos[i], self.ps.p[i], self.ps.fs[i]
+                p_i, fs_i = self.ps.p[i], self.ps.fs[i]
                 scan = self.SurfaceScan(phase=self.ps.phase[i], in_sf=fs_i, interface=0)
                 if fs_i == 0:
-                    self.grid.for_each_neighbour(i, x, 4.0 * h * h, self.surface_pair, scan)
+                    self.grid.around(i, 4.0 * h * h, self.surface_pair, scan)
                 isolated = self.ps.n_fluid_nb[i] < self.prm.isolated_count[None]
                 acc = self.FluidState(
                     v_i=self.ps.mass[i] / self.ps.rho[i],
@@ -361,7 +361,7 @@ class BodyForces(ProbeFamily):
                         ti.i32,
                     ),
                 )
-                self.grid.for_each_neighbour(i, x, 4.0 * h * h, self.force_pair, acc)
+                self.grid.around(i, 4.0 * h * h, self.force_pair, acc)
 
     def sample(self, t: float | None = None) -> list[float]:
         """F_x, F_y (, F_z), then R_x, R_y (, R_z) of each logged body, in order."""
@@ -394,7 +394,7 @@ class RegionSums:
             self.sums[q] = ti.Vector.zero(ti.f64, 3)
         for i in range(self.ps.n[None]):
             if self.ps.kind[i] == FLUID and self.ps.phase[i] == WATER:
-                x = self.ps.pos[i]
+                x = self.ps.position(i)
                 for q in range(self.count):
                     inside = True
                     for a in ti.static(range(self.ps.dim)):
@@ -433,9 +433,10 @@ class FrontProbes(ProbeFamily):
     def _largest_x(self, bottom: ti.f64, band: ti.f64, min_nb: ti.i32):
         self.front[None] = -1e30
         for i in range(self.ps.n[None]):
-            if self.ps.kind[i] == FLUID and self.ps.pos[i][self.ps.dim - 1] < bottom + band:
+            x = self.ps.position(i)
+            if self.ps.kind[i] == FLUID and x[self.ps.dim - 1] < bottom + band:
                 if self.ps.n_fluid_nb[i] >= min_nb:
-                    ti.atomic_max(self.front[None], self.ps.pos[i][0])
+                    ti.atomic_max(self.front[None], x[0])
 
     def sample(self, t: float | None = None) -> list[float]:
         out = []

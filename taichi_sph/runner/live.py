@@ -65,7 +65,7 @@ class LiveView:
     def _fill(self, ox: ti.f64, oy: ti.f64, sx: ti.f64, sy: ti.f64, p_range: ti.f64):
         self.p_max[None] = 0.0
         for i in range(self.ps.n[None]):
-            x = self.ps.pos[i]
+            x = self.ps.position(i)
             xy = ti.Vector([(x[0] - ox) * sx, (x[self.ps.dim - 1] - oy) * sy])
             self.xy[i] = ti.cast(xy, ti.f32)
             c = ti.Vector([0.55, 0.55, 0.55])

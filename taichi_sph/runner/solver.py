@@ -18,7 +18,7 @@ from taichi_sph.scheme.boundary import GhostBoundary
 from taichi_sph.scheme.equations import DeltaPlusScheme
 from taichi_sph.scheme.free_surface import FreeSurface
 from taichi_sph.scheme.integrator import RK4, STAGE_TIME, time_step
-from taichi_sph.scheme.neighbours import CellGrid
+from taichi_sph.scheme.neighbours import CellGrid, grid_frame
 from taichi_sph.scheme.parameters import SchemeParams
 from taichi_sph.scheme.particles import ESCAPED, FLUID, PERSISTENT, WALL_GEOMETRY, Particles
 from taichi_sph.scheme.shifting import Shifting
@@ -39,7 +39,9 @@ class Solver:
         real = ti.f64 if precision == "f64" else ti.f32
         room = case.counts["total"] + case.counts.get("air_capacity", 0)  # the air to come
         capacity = int(math.ceil(room * case.runtime["capacity_factor"]))
-        self.ps = Particles(dim, capacity, real)
+        positions = case.runtime["positions"]
+        frame = grid_frame(case.domain_lo, 2.0 * case.h)  # support 2h
+        self.ps = Particles(dim, capacity, real, positions, frame)
         self.ps.load(case.arrays)
         self.ps.set_phase_constants(case.phases)
         self.prm = SchemeParams(dim, real)
@@ -103,7 +105,7 @@ class Solver:
             self.events.append(
                 f"t = {t:.6g} s: {gone} fluid particle(s) left the domain and were removed "
                 f"(runtime.escaped = remove), e.g. particle {int(self.ps.pid[i])} at "
-                f"{np.array2string(self.ps.pos[i].to_numpy(), precision=4)}; "
+                f"{np.array2string(self.ps.position_host(i), precision=4)}; "
                 f"{self.escaped} removed so far"
             )
         if reorder:
@@ -141,6 +143,8 @@ class Solver:
 
     def begin_step(self) -> None:
         """Stage-1 evaluation at the current time (probes and snapshots read this state)."""
+        if self.ps.cells:  # numerics §7
+            self.ps.rebase()
         if self.air_window is not None and self.air_seeded:
             self.air_window.remove_outside()
         self.dt = self.next_dt()
@@ -204,7 +208,7 @@ class Solver:
 
     def _describe_bad(self, i: int, t: float) -> str:
         ps = self.ps
-        x = ps.pos[i].to_numpy()
+        x = ps.position_host(i)
         kind = "fluid" if ps.kind[i] == FLUID else "wall ghost"
         where = f"particle {int(ps.pid[i])} ({kind}) at {np.array2string(x, precision=4)}"
         if not np.all(np.isfinite(x)):

@@ -25,7 +25,7 @@ class AirWindow:
         here, so no host-device sync per step)."""
         for i in range(self.ps.n[None]):
             if self.ps.kind[i] == FLUID and self.ps.phase[i] == AIR:
-                x = self.ps.pos[i]
+                x = self.ps.position(i)
                 inside = 1
                 for a in ti.static(range(self.ps.dim)):
                     if x[a] < self.lo[None][a] or x[a] > self.hi[None][a]:

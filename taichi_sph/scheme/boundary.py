@@ -58,7 +58,7 @@ class GhostBoundary:
         for i in range(self.ps.n[None]):
             if self.ps.kind[i] == WALL:
                 b = self.ps.body[i]
-                self.ps.pos[i] = self.ps.pos_init[i] + self.ps.body_disp[b]
+                self.ps.set_position(i, self.ps.pos_init[i] + self.ps.body_disp[b])
                 self.ps.vel[i] = self.ps.body_vel[b]
 
     @ti.func
@@ -108,7 +108,6 @@ class GhostBoundary:
         wet, s_half = self.prm.wall_wet_fraction[None], self.prm.half_support_sum[None]
         for w in range(self.ps.n[None]):
             if self.ps.kind[w] == WALL:
-                xw = self.ps.pos[w]
                 n_w = self.ps.wall_normal[w]
                 acc = self.ShepardSums(
                     sw=ti.Vector.zero(self.ps.real, N_PHASES),
@@ -120,8 +119,8 @@ class GhostBoundary:
                 )
                 # dry ghosts (no fluid in the surrounding cells: most of a 3D flume's side walls)
                 # skip the neighbour loop; they get p = 0 as the loop would give them
-                if self.grid.fluid_nearby(self.grid.cell_coords(xw)):
-                    self.grid.for_each_neighbour(w, xw, 4.0 * h * h, self.extrapolation_pair, acc)
+                if self.grid.fluid_nearby(self.grid.cell_of(self.ps.anchor_of(w), self.ps.pos[w])):
+                    self.grid.around(w, 4.0 * h * h, self.extrapolation_pair, acc)
                 g_rel = g - self.ps.body_acc[self.ps.body[w]]
                 wet_sum = wet * (s_half - acc.s_walls)
                 self.ps.p[w], self.ps.rho[w] = self.phase_state(acc, WATER, g_rel, wet_sum)
@@ -137,11 +136,11 @@ class GhostBoundary:
         for i in range(self.ps.n[None]):
             j = self.ps.nearest_ghost[i]
             if self.ps.kind[i] == FLUID and j >= 0:
-                n_w = ti.cast(self.ps.wall_normal[j], ti.f64)
+                n_w = self.ps.wall_normal[j]
                 # signed distance from the face, > 0 on the fluid side
-                s = (self.ps.pos[i] - self.ps.pos[j]).dot(n_w) - self.ps.wall_depth[j]
+                s = self.ps.separation(i, j).dot(n_w) - self.ps.wall_depth[j]
                 if s < -half and n_w.norm_sqr() > 0.0:
-                    self.ps.pos[i] -= s * n_w
+                    self.ps.pos[i] -= ti.cast(s * n_w, self.ps.pos_real)
                     u_n = (self.ps.vel[i] - self.ps.vel[j]).dot(self.ps.wall_normal[j])
                     if u_n < 0.0:
                         self.ps.vel[i] -= u_n * self.ps.wall_normal[j]

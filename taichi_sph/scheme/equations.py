@@ -159,9 +159,7 @@ class DeltaPlusScheme:
                     rho_i=self.ps.rho[i],
                     phase=self.ps.phase[i],
                 )
-                self.grid.for_each_neighbour(
-                    i, self.ps.pos[i], 4.0 * h * h, self.renormalisation_pair, acc
-                )
+                self.grid.around(i, 4.0 * h * h, self.renormalisation_pair, acc)
                 lam = smallest_eigenvalue(acc.m)
                 # renormalise only where M is well conditioned: in films and drops
                 # (lambda <= lambda_surface) M^-1 amplifies noise into <grad rho> and the normals
@@ -234,7 +232,7 @@ class DeltaPlusScheme:
         self.acc_max[None] = 0.0
         for i in range(self.ps.n[None]):
             if self.ps.kind[i] == FLUID:
-                xi, rho_i, p_i, ph = self.ps.pos[i], self.ps.rho[i], self.ps.p[i], self.ps.phase[i]
+                rho_i, p_i, ph = self.ps.rho[i], self.ps.p[i], self.ps.phase[i]
                 c0, rho0 = self.ps.c0[ph], self.ps.rho0[ph]
                 zero = ti.Vector.zero(self.ps.real, self.ps.dim)
                 acc = self.RightHandSideSums(
@@ -263,8 +261,9 @@ class DeltaPlusScheme:
                     lone_pgw=zero,
                     lone_gw=zero,
                 )
-                self.grid.for_each_neighbour(i, xi, 4.0 * h * h, self.right_hand_side_pair, acc)
-                alpha_i, delta_i = self.damping.coefficients(xi, alpha, delta)  # numerics §6
+                self.grid.around(i, 4.0 * h * h, self.right_hand_side_pair, acc)
+                # numerics §6
+                alpha_i, delta_i = self.damping.coefficients(self.ps.position(i), alpha, delta)
                 # the sum form across the interface: it conserves momentum pair by pair
                 # (numerics §13)
                 use_difference = tic == 1 and p_i < 0.0 and acc.in_sf == 0 and acc.interface == 0

@@ -43,16 +43,14 @@ class FreeSurface:
     def __init__(self, particles: Particles, grid: CellGrid, params):
         self.ps, self.grid, self.prm = particles, grid, params
         vec = ti.types.vector(particles.dim, particles.real)
-        self.ScanState = ti.types.struct(
-            fs=ti.i32, phase=ti.i32, n=vec, tau=vec, target=ti.types.vector(particles.dim, ti.f64)
-        )
+        self.ScanState = ti.types.struct(fs=ti.i32, phase=ti.i32, n=vec, tau=vec)
 
     @ti.func
     def scan_pair(self, j, r_ji, d2, acc: ti.template()):
         """Marrone's cone test for one neighbour of the own phase or a ghost (numerics §4)."""
         h = self.prm.h[None]
         if self.ps.pair_kind(acc.phase, j) != OTHER_PHASE:
-            r_jt = ti.cast(self.ps.pos[j] - acc.target, self.ps.real)
+            r_jt = r_ji - h * acc.n  # from the target point r_i + h n
             d = ti.sqrt(d2)
             n = acc.n
             if d >= ti.sqrt(2.0) * h:
@@ -81,14 +79,7 @@ class FreeSurface:
                     n = self.ps.normal[i]
                     tau = ti.Vector.zero(self.ps.real, self.ps.dim)
                     tau[0], tau[1] = -n[1], n[0]
-                    xi = self.ps.pos[i]
-                    acc = self.ScanState(
-                        fs=1,
-                        phase=self.ps.phase[i],
-                        n=n,
-                        tau=tau,
-                        target=xi + ti.cast(h * n, ti.f64),
-                    )
-                    self.grid.for_each_neighbour(i, xi, 4.0 * h * h, self.scan_pair, acc)
+                    acc = self.ScanState(fs=1, phase=self.ps.phase[i], n=n, tau=tau)
+                    self.grid.around(i, 4.0 * h * h, self.scan_pair, acc)
                     fs = acc.fs
                 self.ps.fs[i] = fs

@@ -37,7 +37,7 @@ class RK4:
                 self.ps.pos_step[i] = self.ps.pos[i]
                 self.ps.vel_step[i] = self.ps.vel[i]
                 self.ps.rho_step[i] = self.ps.rho[i]
-                self.ps.acc_pos[i] = ti.Vector.zero(ti.f64, self.ps.dim)
+                self.ps.acc_pos[i] = ti.Vector.zero(self.ps.pos_real, self.ps.dim)
                 self.ps.acc_vel[i] = ti.Vector.zero(self.ps.real, self.ps.dim)
                 self.ps.acc_rho[i] = 0.0
 
@@ -50,18 +50,19 @@ class RK4:
         frac = 0.5
         if s == 2:
             frac = 1.0
+        P = self.ps.pos_real  # positions' precision (numerics §7)
         for i in range(self.ps.n[None]):
             if self.ps.kind[i] == FLUID:
-                self.ps.acc_pos[i] += w * ti.cast(self.ps.vel[i], ti.f64)
+                self.ps.acc_pos[i] += ti.cast(w, P) * ti.cast(self.ps.vel[i], P)
                 self.ps.acc_vel[i] += w * self.ps.dvel[i]
                 self.ps.acc_rho[i] += w * self.ps.drho[i]
                 if s < 3:
-                    self.ps.pos[i] = self.ps.pos_step[i] + frac * dt * ti.cast(
-                        self.ps.vel[i], ti.f64
+                    self.ps.pos[i] = self.ps.pos_step[i] + ti.cast(frac * dt, P) * ti.cast(
+                        self.ps.vel[i], P
                     )
                     self.ps.vel[i] = self.ps.vel_step[i] + frac * dt * self.ps.dvel[i]
                     self.ps.rho[i] = self.ps.rho_step[i] + frac * dt * self.ps.drho[i]
                 else:
-                    self.ps.pos[i] = self.ps.pos_step[i] + dt / 6.0 * self.ps.acc_pos[i]
+                    self.ps.pos[i] = self.ps.pos_step[i] + ti.cast(dt / 6.0, P) * self.ps.acc_pos[i]
                     self.ps.vel[i] = self.ps.vel_step[i] + dt / 6.0 * self.ps.acc_vel[i]
                     self.ps.rho[i] = self.ps.rho_step[i] + dt / 6.0 * self.ps.acc_rho[i]

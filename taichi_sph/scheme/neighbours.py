@@ -15,9 +15,16 @@ import math
 import numpy as np
 import taichi as ti
 
-from taichi_sph.scheme.particles import ESCAPED, FLUID, PERSISTENT, Particles, bucket
+from taichi_sph.scheme.particles import ESCAPED, FLUID, Particles, bucket
 
 SCAN_BLOCK = 1024
+
+
+def grid_frame(lo, support: float, reach: int = 2):
+    """(lower corner, cell size) of the grid over a domain starting at lo: `reach` padding cells
+    on every side, cells support / reach wide. positions: cell anchors particles to these
+    cells (numerics §7), so the store is built with this frame."""
+    return np.asarray(lo, dtype=float) - support, support / reach
 
 
 @ti.data_oriented
@@ -27,9 +34,13 @@ class CellGrid:
         dim = particles.dim
         self.dim = dim
         self.reach = reach
-        cell_size = support / reach
-        lo = np.asarray(lo, dtype=float) - support  # `reach` padding cells on every side
+        lo, cell_size = grid_frame(lo, support, reach)
         hi = np.asarray(hi, dtype=float) + support
+        if particles.cells and not (
+            np.allclose(particles.frame[0], lo, rtol=0, atol=1e-12)
+            and abs(particles.frame[1] - cell_size) <= 1e-12 * cell_size
+        ):
+            raise ValueError("a store with positions: cell must be built on this grid's frame")
         dims = [max(1, math.ceil((hi[a] - lo[a]) / cell_size)) for a in range(dim)]
         self.shape = dims
         self.n_cells = int(np.prod(dims))
@@ -56,7 +67,7 @@ class CellGrid:
         self.dims[None] = dims
         self.ncell[None] = self.n_cells
         # scratch copies for reordering, one per persistent field
-        self._tmp = {name: self._like(getattr(particles, name)) for name in PERSISTENT}
+        self._tmp = {name: self._like(getattr(particles, name)) for name in particles.persistent}
         # rows of cells along x, (2 reach + 1)^(d-1) contiguous ranges (for_each_neighbour):
         # ri (the vertical offset) unrolled, ro (3D: the y offset) a runtime loop, so a 3D kernel
         # holds 5 copies of its neighbour-loop body, not 25 (compile time); in 2D n_outer = 1
@@ -71,8 +82,14 @@ class CellGrid:
 
     # ------------------------------------------------------------------ device functions
     @ti.func
-    def cell_coords(self, x):
-        return ti.cast(ti.floor((x - self.lo[None]) * self.inv_cs[None]), ti.i32)
+    def cell_of(self, a, x):
+        """Cell of the point x in the frame of anchor a (Particles.offset)."""
+        c = ti.Vector.zero(ti.i32, self.dim)
+        if ti.static(self.ps.cells):  # the anchors are this grid's cells
+            c = a + ti.cast(ti.floor(x * ti.cast(self.inv_cs[None], ti.f32)), ti.i32)
+        else:
+            c = ti.cast(ti.floor((x - self.lo[None]) * self.inv_cs[None]), ti.i32)
+        return c
 
     @ti.func
     def flat(self, c):
@@ -114,20 +131,35 @@ class CellGrid:
         return lo, hi
 
     @ti.func
-    def for_each_neighbour(self, i, x, radius2, task: ti.template(), acc: ti.template()):
+    def around(self, i, radius2, task: ti.template(), acc: ti.template()):
+        """for_each_neighbour of particle i."""
+        self.for_each_neighbour(i, self.ps.anchor_of(i), self.ps.pos[i], radius2, task, acc)
+
+    @ti.func
+    def around_point(self, x, radius2, task: ti.template(), acc: ti.template()):
+        """for_each_neighbour of the absolute float64 point x (a probe)."""
+        a = ti.Vector.zero(ti.i32, self.dim)
+        xa = x
+        if ti.static(self.ps.cells):
+            a = ti.cast(ti.floor((x - self.lo[None]) * self.inv_cs[None]), ti.i32)
+            xa = x - self.lo[None] - ti.cast(a, ti.f64) * self.ps.frame_cs[None]
+        self.for_each_neighbour(-1, a, ti.cast(xa, self.ps.pos_real), radius2, task, acc)
+
+    @ti.func
+    def for_each_neighbour(self, i, a, x, radius2, task: ti.template(), acc: ti.template()):
         """The one neighbour loop (numerics §12): task(j, r_ji, d2, acc) for every particle
-        j != i with d2 = |r_j - x|^2 < radius2, r_ji = r_j - x in the store's precision. i is
-        the particle at x (-1 for a probe point); acc is the caller's struct, read and
-        accumulated by the task. The vertical row offset is unrolled, the 3D spanwise one a
-        runtime loop."""
-        c = self.cell_coords(x)
+        j != i with d2 = |r_j - x|^2 < radius2, r_ji = r_j - x in the store's precision, x in
+        the frame of anchor a (Particles.offset). i is the particle at x (-1 for a probe
+        point); acc is the caller's struct, read and accumulated by the task. The vertical row
+        offset is unrolled, the 3D spanwise one a runtime loop."""
+        c = self.cell_of(a, x)
         for ro in range(self.n_outer):
             for ri in ti.static(range(self.n_inner)):
                 lo, hi = self.row_span(c, ro, ri)
                 for k in range(lo, hi):
                     j = self.ids[k]
                     if j != i:
-                        r_ji = ti.cast(self.ps.pos[j] - x, self.ps.real)
+                        r_ji = self.ps.offset(j, a, x)
                         d2 = r_ji.dot(r_ji)
                         if d2 < radius2:
                             task(j, r_ji, d2, acc)
@@ -153,7 +185,11 @@ class CellGrid:
         non-finite particle) is reported in `bad`."""
         nc, d = self.ncell[None], self.dims[None]
         x = self.ps.pos[i]
-        rel = (x - self.lo[None]) * self.inv_cs[None]
+        rel = ti.Vector.zero(ti.f64, self.dim)
+        if ti.static(self.ps.cells):
+            rel = ti.cast(self.ps.anchor[i], ti.f64) + x * self.inv_cs[None]
+        else:
+            rel = (x - self.lo[None]) * self.inv_cs[None]
         inside = True
         finite = True
         for a in ti.static(range(self.dim)):
@@ -273,6 +309,6 @@ class CellGrid:
 
     def reorder(self) -> None:
         """Permute the persistent particle fields into cell order (call right after build)."""
-        for name in PERSISTENT:
+        for name in self.ps.persistent:
             self._gather(getattr(self.ps, name), self._tmp[name])
         self._identity()

@@ -2,7 +2,10 @@
 
 Fields are allocated once at a capacity (rounded up to a power of two so that cases of similar
 size share Taichi's compiled kernels); kernels take the active count `n` from a 0-d field.
-Positions are always float64 (numerics §7); every other float field uses the run's precision.
+Positions are float64 by default; `positions: cell` holds each as an integer cell index (the
+neighbour grid's cell, `anchor`) and a float32 offset from that cell's corner, which resolves
+small displacements anywhere in a long flume without float64 (numerics §7); `positions: f32`
+(plain float32, for comparison only) does not. Every other float field uses the run's precision.
 """
 
 import numpy as np
@@ -46,11 +49,14 @@ PERSISTENT = (
 # a ghost's face (setup.walls); a store loaded without it extrapolates from every side and
 # never treats a ghost as dry
 WALL_GEOMETRY = ("wall_normal", "wall_depth")
+POSITIONS = ("f64", "cell", "f32")  # runtime.positions (numerics §7)
 
 
 @ti.data_oriented
 class Particles:
-    def __init__(self, dim: int, capacity: int, real):
+    def __init__(self, dim: int, capacity: int, real, positions: str = "f64", frame=None):
+        """positions: one of POSITIONS; `cell` needs frame = (lo, cell size), the neighbour
+        grid's (neighbours.grid_frame), so that a particle's anchor is its grid cell."""
         self.dim = dim
         self.real = real
         self.np_real = np.float64 if real == ti.f64 else np.float32
@@ -60,8 +66,27 @@ class Particles:
         vec64 = ti.types.vector(dim, ti.f64)
         mat = ti.types.matrix(dim, dim, real)
         self.n = ti.field(ti.i32, shape=())
+        if positions not in POSITIONS:
+            raise ValueError(f"positions must be one of {POSITIONS}, not {positions!r}")
+        self.positions = positions
+        self.cells = positions == "cell"  # static: anchor + offset (numerics §7)
+        self.pos_real = ti.f64 if positions == "f64" else ti.f32
+        self.np_pos = np.float64 if positions == "f64" else np.float32
+        self.ivec = ti.types.vector(dim, ti.i32)
+        self.frame_lo = vec64.field(shape=())
+        self.frame_cs = ti.field(ti.f64, shape=())
+        self.frame = None
+        if self.cells:
+            if frame is None:
+                raise ValueError("positions: cell needs the neighbour grid's frame")
+            self.frame = (np.asarray(frame[0], dtype=np.float64), float(frame[1]))
+            self.frame_lo[None] = self.frame[0].tolist()
+            self.frame_cs[None] = self.frame[1]
         # state
-        self.pos = ti.Vector.field(dim, ti.f64, cap)
+        self.pos = ti.Vector.field(dim, self.pos_real, cap)  # cell: offset from anchor's corner
+        self.anchor = self.ivec.field(shape=cap if self.cells else 1)  # cell: grid cell index
+        # fields that reordering moves (checkpoints hold PERSISTENT, positions absolute)
+        self.persistent = PERSISTENT + (("anchor",) if self.cells else ())
         self.vel = vec.field(shape=cap)
         self.rho = ti.field(real, cap)
         self.mass = ti.field(real, cap)  # fluid: mass [kg]; ghost: lattice volume dx^d [m^d]
@@ -88,10 +113,10 @@ class Particles:
         self.dvel = vec.field(shape=cap)
         self.shift = vec.field(shape=cap)
         # RK4 registers
-        self.pos_step = vec64.field(shape=cap)
+        self.pos_step = ti.Vector.field(dim, self.pos_real, cap)
         self.vel_step = vec.field(shape=cap)
         self.rho_step = ti.field(real, cap)
-        self.acc_pos = vec64.field(shape=cap)
+        self.acc_pos = ti.Vector.field(dim, self.pos_real, cap)
         self.acc_vel = vec.field(shape=cap)
         self.acc_rho = ti.field(real, cap)
         # per-phase constants (eq. 4) and per-body kinematics (numerics §8)
@@ -129,6 +154,72 @@ class Particles:
             p_j, rho_j = self.p_air[j], self.rho_air[j]
         return p_j, rho_j
 
+    # ------------------------------------------------------------------ positions (numerics §7)
+    @ti.func
+    def anchor_of(self, i):
+        """Particle i's anchor cell (zero unless positions: cell)."""
+        a = ti.Vector.zero(ti.i32, self.dim)
+        if ti.static(self.cells):
+            a = self.anchor[i]
+        return a
+
+    @ti.func
+    def offset(self, j, a, x):
+        """r_j - (a, x) in the store's precision, for the point x in the frame of anchor a
+        (positions f64/f32: a = 0 and x absolute); exact cell differences in cell mode."""
+        r = ti.cast(self.pos[j] - x, self.real)
+        if ti.static(self.cells):
+            cells = ti.cast(self.anchor[j] - a, ti.f32) * ti.cast(self.frame_cs[None], ti.f32)
+            r += ti.cast(cells, self.real)
+        return r
+
+    @ti.func
+    def separation(self, i, j):
+        """r_i - r_j in the store's precision."""
+        return self.offset(i, self.anchor_of(j), self.pos[j])
+
+    @ti.func
+    def position(self, i):
+        """Particle i's absolute position in float64 (probes, windows, binning)."""
+        x = ti.cast(self.pos[i], ti.f64)
+        if ti.static(self.cells):
+            x += self.frame_lo[None] + ti.cast(self.anchor[i], ti.f64) * self.frame_cs[None]
+        return x
+
+    @ti.func
+    def set_position(self, i, x):
+        """Particle i at the absolute float64 position x."""
+        if ti.static(self.cells):
+            a = ti.cast(ti.floor((x - self.frame_lo[None]) / self.frame_cs[None]), ti.i32)
+            self.anchor[i] = a
+            x = x - self.frame_lo[None] - ti.cast(a, ti.f64) * self.frame_cs[None]
+        self.pos[i] = ti.cast(x, self.pos_real)
+
+    @ti.kernel
+    def rebase(self):
+        """cell: move each particle's anchor to the cell its offset has reached."""
+        if ti.static(self.cells):
+            cs = ti.cast(self.frame_cs[None], ti.f32)
+            for i in range(self.n[None]):
+                x = self.pos[i]
+                if (ti.abs(x) < 1e30).all():  # a non-finite one is the grid's to report
+                    k = ti.cast(ti.floor(x / cs), ti.i32)
+                    self.anchor[i] += k
+                    self.pos[i] = x - ti.cast(k, ti.f32) * cs
+
+    def absolute(self, pos: np.ndarray, anchor: np.ndarray | None) -> np.ndarray:
+        """Host: absolute float64 positions of offsets pos in the cells anchor."""
+        pos = pos.astype(np.float64)
+        if self.cells:
+            lo, cs = self.frame
+            pos = pos + lo + anchor.astype(np.float64) * cs
+        return pos
+
+    def position_host(self, i: int) -> np.ndarray:
+        """Host: particle i's absolute position (messages)."""
+        a = self.anchor[i].to_numpy() if self.cells else None
+        return self.absolute(self.pos[i].to_numpy()[None], None if a is None else a[None])[0]
+
     def count(self) -> int:
         return int(self.n[None])
 
@@ -138,7 +229,14 @@ class Particles:
         if n > self.capacity:
             raise ValueError(f"{n} particles exceed the capacity {self.capacity}")
         self.n[None] = n
-        for name in PERSISTENT:
+        arrays = dict(arrays)
+        if self.cells:  # absolute -> anchor cell + offset (numerics §7)
+            lo, cs = self.frame
+            x = np.asarray(arrays["pos"], dtype=np.float64)
+            a = np.floor((x - lo) / cs).astype(np.int32)
+            arrays["anchor"] = a
+            arrays["pos"] = x - lo - a * cs
+        for name in self.persistent:
             if name in WALL_GEOMETRY and name not in arrays:
                 continue
             f = getattr(self, name)
@@ -149,9 +247,14 @@ class Particles:
             f.from_numpy(full)
 
     def snapshot(self, names=PERSISTENT) -> dict[str, np.ndarray]:
-        """Host copies of the active rows of the named fields (output and checkpoints only)."""
+        """Host copies of the active rows of the named fields (output and checkpoints only);
+        positions absolute, in float64."""
         n = self.count()
-        return {name: getattr(self, name).to_numpy()[:n] for name in names}
+        out = {name: getattr(self, name).to_numpy()[:n] for name in names}
+        if "pos" in out:
+            a = self.anchor.to_numpy()[:n] if self.cells else None
+            out["pos"] = self.absolute(out["pos"], a)
+        return out
 
     def set_phase_constants(self, phases: list) -> None:
         """rho0, gamma, c0 and B of each phase (setup.case.Phase, numerics §2)."""

@@ -62,4 +62,4 @@ class Shifting:
         """r_i = r*_i + dr_i."""
         for i in range(self.ps.n[None]):
             if self.ps.kind[i] == FLUID:
-                self.ps.pos[i] += ti.cast(self.ps.shift[i], ti.f64)
+                self.ps.pos[i] += ti.cast(self.ps.shift[i], self.ps.pos_real)

@@ -380,8 +380,13 @@ SCHEMA = Section({
     "runtime": Section({
         "arch": Key("cpu", "-", "Taichi backend (CLI --arch)", "str",
                     choices=("cpu", "cuda", "vulkan", "auto")),
-        "precision": Key("f64", "-", "float type of all fields but positions (always f64)", "str",
-                         choices=("f32", "f64")),
+        "precision": Key("f64", "-", "float type of all fields but positions (runtime.positions)",
+                         "str", choices=("f32", "f64")),
+        "positions": Key("f64", "-", "how positions are held (numerics §7): f64; cell = the"
+                         " neighbour cell's integer index and an f32 offset from its corner (no"
+                         " f64 in the neighbour loop, exact far from the origin: the GPU form);"
+                         " f32 = plain float32, loses small displacements far from the origin"
+                         " (for comparison only)", "str", choices=("f64", "cell", "f32")),
         "reorder_every": Key(10, "steps", "reorder particle arrays by cell every N steps (0 = never)",
                              "int", min=0),
         "threads": Key(0, "-", "CPU threads (0 = all cores)", "int", min=0),
