@@ -78,6 +78,53 @@ def test_each_ghost_points_at_an_open_face_of_its_body():
     assert np.all(b[under] == 1), b[under]
 
 
+def piston_case(end=2.0):
+    """A piston on the tank floor that strokes 0.1 m (5 dx) back from its set-up place and as
+    far forward (sine, 1 s), water 0.2 m deep in front of it (H/dx = 10, dx = 0.02 m)."""
+    return {
+        "case": {"name": "piston", "end_time": end, "reference_depth": 0.2},
+        "resolution": {"h_over_dx": 10},
+        "physics": {"gravity": [0.0, -G]},
+        "fluid": [{"name": "water", "box": [0.0, 0.0, 1.0, 0.2], "pressure": "hydrostatic"}],
+        "walls": [
+            {"name": "tank", "type": "tank", "box": [-0.3, 0.0, 1.0, 0.5]},
+            {
+                "name": "piston",
+                "type": "rectangle",
+                "box": [-0.12, 0.0, 0.0, 0.5],
+                "motion": {"type": "sine", "amplitude": [-0.1, 0.0], "period": 1.0},
+            },
+        ],
+        "output": {"snapshot_interval": 0.05, "probe_interval": 0.01},
+        "runtime": {"escaped": "remove"},
+    }
+
+
+def test_a_moving_piston_buries_none_of_the_floor_it_stands_on():
+    """The floor under the piston's set-up place is floor once the piston strokes back: its
+    ghosts point up at y = 0 (the main job's water sank through it at 9.5-10 s, where they had
+    pointed sideways at the piston's front foot); the piston's own foot stays buried."""
+    x, n, b, d = ghosts_of(piston_case())
+    under = (b == 0) & (x[:, 1] < 0) & (x[:, 0] > -0.12) & (x[:, 0] < 0.0)
+    assert under.sum() >= 6 * 3
+    assert np.allclose(n[under], [0.0, 1.0]), n[under]
+    assert np.allclose(d[under], -x[under, 1])
+    front_foot = (b == 1) & (x[:, 1] < 0.02) & (x[:, 0] > -0.02)
+    assert front_foot.any() and np.allclose(n[front_foot], [1.0, 0.0])
+
+
+def test_water_in_front_of_a_stroking_piston_stays_above_the_floor(taichi_backend, tmp_path):
+    """Three strokes of 5 dx back and forth: no water below the floor in any snapshot (before
+    the fix: 217 particles), at most one particle inside a wall at a sample (measured 1; 4
+    before), which the return rule puts back."""
+    run = run_raw(piston_case(end=3.0), tmp_path)
+    for path in sorted(glob.glob(str(run / "snapshots" / "*.vtu"))):
+        m = meshio.read(path)
+        x = m.points[np.asarray(m.point_data["kind"]) == 0]
+        assert not np.any(x[:, 1] < 0.0), path
+    assert load_probe_csv(run / "probes" / "diagnostics.csv")["in_walls"].max() <= 1
+
+
 def _crossings(run):
     """Fluid particles below the floor, outside the tank or inside the plate, any snapshot."""
     worst = 0

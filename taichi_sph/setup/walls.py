@@ -11,6 +11,8 @@ stands for:
 
 Junctions: a face, or part of a face, that lies on or inside another wall is buried. Nothing
 points at it, so a plate standing on the tank floor is one watertight boundary with the floor.
+A moving wall buries no fixed wall's face: the floor under a piston's set-up position is open
+floor once the piston strokes back.
 Where two fixed walls meet, a ghost belongs to the body whose open face is nearest, so the floor
 ghosts beside a plate's foot push on the plate. Ghosts of a later fixed wall that lie inside an
 earlier fixed wall are dropped, so an overlap does not double the wall.
@@ -157,11 +159,13 @@ class Faces:
         return np.concatenate(out)
 
 
-def _nearest_open(x, b: int, claim: list, faces: dict, eps: float, spacing: float):
+def _nearest_open(x, b: int, claim: list, faces: dict, fixed, eps: float, spacing: float):
     """For each point of wall b: the nearest open point over the faces of the walls in `claim`
     (a face foot when it is open, else the nearest open face sample), as a unit normal (ties, a
     corner, give the mean direction), its distance and the wall it belongs to. Open: not within
-    eps of any other wall's solid."""
+    eps of the solid of another wall that stays where it is against this one: a fixed wall's
+    face is buried by fixed walls only (a piston moves off the floor it stood on at set-up), a
+    moving wall's by every wall (the piston's foot slides on the floor)."""
     n = len(x)
     best_d = np.full(n, np.inf)
     best_v = np.zeros_like(x)
@@ -181,7 +185,7 @@ def _nearest_open(x, b: int, claim: list, faces: dict, eps: float, spacing: floa
         np.minimum(best_d, d, out=best_d)
 
     for c in claim:
-        others = [g for k, g in faces.items() if k != c]
+        others = [g for k, g in faces.items() if k != c and (fixed[k] or not fixed[c])]
 
         def buried(p, others=others):
             return (
@@ -234,7 +238,7 @@ def build_ghosts(cfg: dict, dx: float, dim: int, fixed: list[bool]):
                 keep = ~np.any([f.filled(pts[b], dx) for f in earlier], axis=0)
                 pts[b], body[b] = pts[b][keep], body[b][keep]
             claim = [c for c in faces if fixed[c]]
-        normal[b], depth[b], body[b] = _nearest_open(pts[b], b, claim, faces, eps, spacing)
+        normal[b], depth[b], body[b] = _nearest_open(pts[b], b, claim, faces, fixed, eps, spacing)
     if not pts:
         return np.zeros((0, dim)), np.zeros(0, int), np.zeros((0, dim)), np.zeros(0), []
     ghosts, bodies = np.concatenate(pts), np.concatenate(body)
