@@ -11,8 +11,12 @@
 #     OUT=/some/dir bash benchmarks/device_check.sh      (from the repository root)
 #
 # ARCH=vulkan (or cpu, to try the script itself) changes the backend; SIZES (2D, comma-separated)
-# and SIZE3D change the benchmark's sizes, H065_RES the flume run's resolution, QUICK=1 runs a
-# few tests only (for trying the script on a CPU).
+# and SIZE3D change the benchmark's sizes, H065_RES the flume run's resolution (at least 22: the
+# deck must be thicker than the kernel support), QUICK=1 runs a few tests only. Tried on a CPU:
+#     OUT=/tmp/dc ARCH=cpu SIZES=5000,20000 SIZE3D=5000 H065_RES=25 QUICK=1 BUDGET=400 \
+#         bash benchmarks/device_check.sh
+# The flume run's figures (t reached, steps, particle-steps/s) are in h065_h100/run.json's
+# summary, written when the stage's SIGINT stops it.
 #
 # Such machines have no network. The package runs from the checkout (PYTHONPATH); when its
 # dependencies do not import there they are installed from wheels carried in ./wheels, else from

@@ -349,12 +349,17 @@ def _write_record(run_json: Path, record: dict) -> None:
     output.write_json(run_json, record)
 
 
-def _finish(run_dir: Path, record: dict, summary: dict, setup_s: float, t0: float) -> int:
+def _summarised(summary: dict, setup_s: float, t0: float) -> dict:
+    """The part's figures for run.json: stepping, set-up and total wall time, steps, speed."""
     summary.update(setup_s=setup_s, total_wall_s=time.perf_counter() - t0)
     # the whole run over its --resume parts: checkpoints carry the stepping time before them,
     # so a part killed after its last checkpoint counts up to that checkpoint
     summary["run_wall_s"] = summary.pop("run_stepping_wall_s") + setup_s
-    record.update(status="complete", summary=summary)
+    return summary
+
+
+def _finish(run_dir: Path, record: dict, summary: dict, setup_s: float, t0: float) -> int:
+    record.update(status="complete", summary=_summarised(summary, setup_s, t0))
     _write_record(run_dir / "run.json", record)
     print(
         f"done: t = {summary['t_end']:.4g} s in {summary['steps']} steps, "
@@ -430,6 +435,8 @@ def _execute(args, case, run_dir: Path, info: dict, record: dict, started, resum
             )
     if stop:
         name = signal.Signals(stop.signum).name
+        # a run stopped on purpose (a time slot, Ctrl-C) keeps its figures: how far, how fast
+        record["summary"] = _summarised(summary, setup_s, t0)
         return _stopped(
             run_dir,
             record,

@@ -279,6 +279,11 @@ def test_a_live_run_keeps_its_directory_and_sigint_ends_it_with_130(tmp_path):
     assert "SIGINT: stopped at t = " in err and "Traceback" not in err
     assert status(tmp_path) == "interrupted"
     assert (tmp_path / "checkpoints/latest.json").exists()
+    # the part's figures stay with it (a GPU slot's timed run is read from them)
+    summary = json.loads((tmp_path / "run.json").read_text())["summary"]
+    t_stop = json.loads((tmp_path / "checkpoints/latest.json").read_text())["t"]
+    assert summary["steps"] > 0 and summary["wall_s"] > 0 and summary["particle_steps_per_s"] > 0
+    assert summary["t_end"] == pytest.approx(t_stop)
 
 
 def test_a_new_run_never_replaces_an_old_one_unless_asked(tmp_path):
