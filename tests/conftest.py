@@ -1,4 +1,6 @@
 import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -39,6 +41,21 @@ def run_case(name: str, out: Path, *sets: str, args=()) -> Path:
         argv += ["--set", s]
     rc = main(argv)
     assert rc == 0, f"run of {name} exited with {rc}"
+    return out
+
+
+# float32 fields with positions as an integer cell and a float32 offset: the GPU form (numerics §7)
+F32_CELL = ("runtime.precision=f32", "runtime.positions=cell")
+
+
+def run_apart(case: Path, out: Path, *sets: str) -> Path:
+    """Run a case file in a process of its own (a float32 run re-initialises Taichi; the test
+    worker's own runs and fields stay float64); fail the test unless it completes."""
+    cmd = [sys.executable, "-m", "taichi_sph.simulate", str(case), "--out", str(out), "--quiet"]
+    for s in sets:
+        cmd += ["--set", s]
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr[-3000:]
     return out
 
 

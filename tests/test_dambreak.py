@@ -12,9 +12,10 @@ al. (2024) at 30, 60 and 160 mm up the wall, where it agrees within 0.06 rho g H
 
 import pytest
 
-from conftest import run_case
+from conftest import CONFIGS, F32_CELL, run_apart, run_case
 from validation.references import (
     P2_RISE_WINDOWS,
+    P2_WINDOWS,
     dambreak_metrics,
     dambreak_quasi_steady_p1,
     dambreak_wall_profile,
@@ -29,6 +30,21 @@ def run(tmp_path_factory):
 @pytest.fixture(scope="module")
 def metrics(run):
     return dambreak_metrics(run)
+
+
+@pytest.fixture(scope="module")
+def metrics_f32(tmp_path_factory):
+    out = tmp_path_factory.mktemp("db40_f32")
+    return dambreak_metrics(run_apart(CONFIGS / "dambreak_buchner.yaml", out, *F32_CELL))
+
+
+def test_float32_with_cell_positions_gives_the_float64_wall_pressures(metrics, metrics_f32):
+    """The GPU form (float32 fields, cell positions; numerics §7) against float64: the P1 and
+    P2 window means within 0.02 rho g H and the arrival within 0.02 in t sqrt(g/H)."""
+    means = ["plateau_sim", "late_sim"] + [f"p2_{a}_{b}_sim" for a, b in P2_WINDOWS]
+    diff = {k: metrics_f32[k] - metrics[k] for k in means}
+    assert all(abs(d) < 0.02 for d in diff.values()), diff
+    assert abs(metrics_f32["arrival_sim"] - metrics["arrival_sim"]) < 0.02
 
 
 def test_p1_follows_the_steady_jet_value_of_the_arriving_water(run):

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from conftest import run_case
+from conftest import CONFIGS, F32_CELL, run_apart, run_case
 from validation.references import load_probe_csv
 
 
@@ -20,6 +20,23 @@ def with_tic(tmp_path_factory):
 @pytest.fixture(scope="module")
 def without_tic(tmp_path_factory):
     return diag(tmp_path_factory, "notic", "scheme.tic=false")
+
+
+@pytest.fixture(scope="module")
+def f32_with_tic(tmp_path_factory):
+    out = tmp_path_factory.mktemp("tic_f32")
+    run = run_apart(CONFIGS / "rotating_square.yaml", out, *F32_CELL)
+    return load_probe_csv(run / "probes/diagnostics.csv")
+
+
+def test_float32_with_cell_positions_keeps_tic_free_of_voids(with_tic, f32_with_tic):
+    """The GPU form (numerics §7): no voids to omega t = 6, and the kinetic energy at omega t = 2
+    within 0.5 % of float64's."""
+    assert f32_with_tic["time"][-1] >= 6.0 - 1e-9
+    assert f32_with_tic["interior_voids"].max() == 0
+    k = np.argmin(np.abs(with_tic["time"] - 2.0))
+    ke, ke32 = with_tic["kinetic_energy"], f32_with_tic["kinetic_energy"]
+    assert abs(ke32[k] / ke[k] - 1) < 0.005
 
 
 def test_with_tic_no_interior_voids_up_to_omega_t_6(with_tic):

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from conftest import F32_CELL, run_apart
 from taichi_sph.flume import paddle as wm
 from taichi_sph.simulate import main
 from validation.references import load_probe_csv
@@ -22,6 +23,11 @@ def run(tmp_path_factory):
     return out
 
 
+@pytest.fixture(scope="module")
+def run_f32(tmp_path_factory):
+    return run_apart(CASE, tmp_path_factory.mktemp("piston_f32"), *F32_CELL)
+
+
 def window(t):
     t0 = 1.2 + X / float(wm.group_velocity(2 * math.pi / T, DEPTH))  # ramp + group travel
     return (t >= t0) & (t <= t0 + 2 * T)
@@ -34,11 +40,21 @@ def fit_amplitude(t, y):
     return math.hypot(c[0], c[1])
 
 
-def test_wave_height_within_10_percent_of_linear_piston_theory(run):
+def height(run) -> float:
     g = load_probe_csv(run / "probes/gauges.csv")
     sel = window(g["time"])
-    height = 2 * fit_amplitude(g["time"][sel], g["G1"][sel])
-    assert abs(height / H - 1) < 0.10, height
+    return 2 * fit_amplitude(g["time"][sel], g["G1"][sel])
+
+
+def test_wave_height_within_10_percent_of_linear_piston_theory(run):
+    assert abs(height(run) / H - 1) < 0.10, height(run)
+
+
+def test_float32_with_cell_positions_gives_the_float64_wave_height(run, run_f32):
+    """The GPU form (float32 fields, cell positions; numerics §7): the wave height at the gauge
+    within 0.5 % of the float64 run's."""
+    h64, h32 = height(run), height(run_f32)
+    assert abs(h32 / h64 - 1) < 0.005, (h32, h64)
 
 
 def test_orbital_velocity_within_10_percent_of_linear_theory(run):

@@ -51,6 +51,8 @@ class RK4:
         if s == 2:
             frac = 1.0
         P = self.ps.pos_real  # positions' precision (numerics §7)
+        R = self.ps.real  # the fields' precision: f32 fields take dt in f32, no f64 per particle
+        dt_r = ti.cast(dt, R)
         for i in range(self.ps.n[None]):
             if self.ps.kind[i] == FLUID:
                 self.ps.acc_pos[i] += ti.cast(w, P) * ti.cast(self.ps.vel[i], P)
@@ -60,9 +62,9 @@ class RK4:
                     self.ps.pos[i] = self.ps.pos_step[i] + ti.cast(frac * dt, P) * ti.cast(
                         self.ps.vel[i], P
                     )
-                    self.ps.vel[i] = self.ps.vel_step[i] + frac * dt * self.ps.dvel[i]
-                    self.ps.rho[i] = self.ps.rho_step[i] + frac * dt * self.ps.drho[i]
+                    self.ps.vel[i] = self.ps.vel_step[i] + ti.cast(frac, R) * dt_r * self.ps.dvel[i]
+                    self.ps.rho[i] = self.ps.rho_step[i] + ti.cast(frac, R) * dt_r * self.ps.drho[i]
                 else:
                     self.ps.pos[i] = self.ps.pos_step[i] + ti.cast(dt / 6.0, P) * self.ps.acc_pos[i]
-                    self.ps.vel[i] = self.ps.vel_step[i] + dt / 6.0 * self.ps.acc_vel[i]
-                    self.ps.rho[i] = self.ps.rho_step[i] + dt / 6.0 * self.ps.acc_rho[i]
+                    self.ps.vel[i] = self.ps.vel_step[i] + dt_r / 6.0 * self.ps.acc_vel[i]
+                    self.ps.rho[i] = self.ps.rho_step[i] + dt_r / 6.0 * self.ps.acc_rho[i]
