@@ -3,10 +3,11 @@
 python -m validation.main_job_report RUN [--out DIR] [--compare OTHER_RUN ...]
 
 Writes DIR/figures.json (taichi_sph.tools.deck_figures.analyse of every run, plus the check
-below) and DIR/loads.png (F_x, F_y, FP1, BP1 against time, 20 ms moving average, every run
+below) and DIR/loads.png (F_x, F_y and the four deck sensors against time, 20 ms moving average, every run
 overlaid). The check (issue 24, "isolated particles never make loads"): the largest |value| of
 each sensor and force over the slam (impact to impact + 0.5 s) against that after it (from
-impact + 0.5 s to the end), raw and filtered, and the fastest water particle after the slam.
+impact + 0.5 s to the end), and over the issue's impact stage (18.3-19.5 s) against after
+19.5 s; raw and filtered, with the fastest water and air particle in each.
 """
 
 import argparse
@@ -19,32 +20,33 @@ from taichi_sph.output.rundir import moving_average, read_csv
 from taichi_sph.tools.deck_figures import FILTER_S, analyse
 
 SLAM_S = 0.5  # s after the impact that count as the slam
+# issue 24's own windows for the main job: the impact stage, then the late stage after it
+IMPACT_STAGE, LATE_FROM = (18.3, 19.5), 19.5
 
 
-def late_loads(run: Path, t_imp: float) -> dict:
-    """max |x| during the slam and after it, per probe column (raw and filtered)."""
+def late_loads(run: Path, slam: tuple[float, float], after: float, tag: str) -> dict:
+    """max |x| over the `slam` window and after `after`, per probe column (raw and filtered),
+    and the fastest water (and air) particle in each."""
     out = {}
     for name, cols in (("forces", ("platform_Fx", "platform_Fy")), ("pressure", None)):
         t = read_csv(run / f"probes/{name}.csv")
         cols = cols or [c for c in t if c != "time"]
-        slam = (t["time"] >= t_imp) & (t["time"] <= t_imp + SLAM_S)
-        late = t["time"] > t_imp + SLAM_S
+        during = (t["time"] >= slam[0]) & (t["time"] <= slam[1])
+        late = t["time"] > after
         for c in cols:
-            for tag, x in (("raw", t[c]), ("filtered", moving_average(t["time"], t[c], FILTER_S))):
+            for kind, x in (("raw", t[c]), ("filtered", moving_average(t["time"], t[c], FILTER_S))):
                 a = np.abs(np.nan_to_num(x))
-                s, lt = float(a[slam].max()), float(a[late].max()) if late.any() else 0.0
-                out[f"{c} {tag}: slam / after"] = [round(s, 1), round(lt, 1), lt <= s]
+                s, lt = float(a[during].max()), float(a[late].max()) if late.any() else 0.0
+                out[f"{c} {kind}, {tag}"] = [round(s, 1), round(lt, 1), lt <= s]
     d = read_csv(run / "probes/diagnostics.csv")
-    late = d["time"] > t_imp + SLAM_S
-    slam = (d["time"] >= t_imp) & (d["time"] <= t_imp + SLAM_S)
-    out["water max speed: slam / after [m/s]"] = [
-        round(float(np.nanmax(d["max_speed"][slam])), 2),
-        round(float(np.nanmax(d["max_speed"][late])), 2) if late.any() else 0.0,
-    ]
-    if "air_max_speed" in d:
-        out["air max speed after the slam [m/s]"] = (
-            round(float(np.nanmax(d["air_max_speed"][late])), 2) if late.any() else 0.0
-        )
+    late = d["time"] > after
+    during = (d["time"] >= slam[0]) & (d["time"] <= slam[1])
+    for col, phase in (("max_speed", "water"), ("air_max_speed", "air")):
+        if col in d:
+            out[f"{phase} max speed [m/s], {tag}"] = [
+                round(float(np.nanmax(d[col][during])), 2),
+                round(float(np.nanmax(d[col][late])), 2) if late.any() else 0.0,
+            ]
     return out
 
 
@@ -61,16 +63,19 @@ def main(argv=None) -> int:
 
     a.out.mkdir(parents=True, exist_ok=True)
     figures = {}
-    fig, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
+    fig, axes = plt.subplots(6, 1, figsize=(9, 14), sharex=True)
     for run in [a.run, *a.compare]:
         f = analyse(run)
-        f.update(late_loads(run, f["impact [s]"]))
+        t_imp = f["impact [s]"]
+        f.update(late_loads(run, (t_imp, t_imp + SLAM_S), t_imp + SLAM_S, "slam / after"))
+        f.update(late_loads(run, IMPACT_STAGE, LATE_FROM, "18.3-19.5 s / after 19.5 s"))
         figures[str(run)] = f
         forces = read_csv(run / "probes/forces.csv")
         press = read_csv(run / "probes/pressure.csv")
         for ax, (t, col) in zip(
             axes,
-            [(forces, "platform_Fx"), (forces, "platform_Fy"), (press, "FP1"), (press, "BP1")],
+            [(forces, "platform_Fx"), (forces, "platform_Fy")]
+            + [(press, c) for c in ("FP1", "FP2", "BP1", "BP2")],
         ):
             ax.plot(t["time"], moving_average(t["time"], t[col], FILTER_S), lw=0.8, label=run.name)
             ax.set_ylabel(col)
