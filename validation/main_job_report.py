@@ -3,11 +3,12 @@
 python -m validation.main_job_report RUN [--out DIR] [--compare OTHER_RUN ...]
 
 Writes DIR/figures.json (taichi_sph.tools.deck_figures.analyse of every run, plus the check
-below) and DIR/loads.png (F_x, F_y and the four deck sensors against time, 20 ms moving average, every run
-overlaid). The check (issue 24, "isolated particles never make loads"): the largest |value| of
-each sensor and force over the slam (impact to impact + 0.5 s) against that after it (from
-impact + 0.5 s to the end), and over the issue's impact stage (18.3-19.5 s) against after
-19.5 s; raw and filtered, with the fastest water and air particle in each.
+below) and DIR/loads.png (F_x, F_y and the four deck sensors against time, 20 ms moving
+average, every run overlaid). The check (issue 24, "isolated particles never make loads"):
+the largest |value| of each sensor and force over the slam (impact to impact + 0.5 s) against
+that after it (from impact + 0.5 s to the end), and over the issue's impact stage
+(18.3-19.5 s) against after 19.5 s; raw and filtered, with the fastest water and air particle
+in each.
 """
 
 import argparse
@@ -84,7 +85,8 @@ def main(argv=None) -> int:
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
     axes[-1].set_xlabel("t [s]")
-    axes[0].set_xlim(18.0, None)
+    t_end = max(float(read_csv(Path(r) / "probes/forces.csv")["time"][-1]) for r in figures)
+    axes[0].set_xlim(18.0, t_end)
     fig.tight_layout()
     fig.savefig(a.out / "loads.png", dpi=110)
     (a.out / "figures.json").write_text(json.dumps(figures, indent=1, default=str) + "\n")
