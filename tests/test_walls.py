@@ -246,6 +246,55 @@ def test_a_few_particles_left_under_a_lid_fall_off_and_do_not_load_it(taichi_bac
     assert v_max < 1.3 * np.sqrt(2 * G * (0.195 - 0.1)), v_max
 
 
+def lone_case(rule: str) -> dict:
+    """A 10 x 10 block of water in tension and one particle 2 dx off its side (isolated: 10
+    fluid neighbours, the limit is 11), no gravity, no walls within reach, TIC off (the sum
+    form throughout, so every pair force is equal and opposite)."""
+    dx = 0.01
+    return {
+        "case": {"name": "lone", "end_time": 1.0, "reference_depth": 0.1},
+        "resolution": {"h_over_dx": 10},
+        "physics": {"gravity": [0.0, 0.0], "u_ref": 1.0},
+        "fluid": [
+            {"name": "block", "box": [0.2, 0.2, 0.3, 0.3]},
+            {"name": "lone", "box": [0.3 + 1.5 * dx, 0.245, 0.3 + 2.5 * dx, 0.255]},
+        ],
+        "walls": [{"name": "tank", "type": "tank", "box": [0.0, 0.0, 0.6, 0.5]}],
+        "scheme": {"tic": False, "isolated_pairs": rule},
+    }
+
+
+@pytest.mark.parametrize("rule", ["own", "both", "auto"])
+def test_pairs_with_an_isolated_particle_conserve_momentum_with_both(taichi_backend, rule):
+    """numerics §8, scheme.isolated_pairs. With `both` a pair with an isolated particle takes
+    max(p, 0) on both sides, so after one step at -1000 Pa the total momentum is conserved to
+    round-off (measured 2e-17 kg m/s). With `own` only the lone particle's side is clamped: the
+    block is pulled towards it (measured 2.9e-3 kg m/s). `auto` is `own` in single phase."""
+    s, _, cs = solver_with(lone_case(rule), lambda a: a["kind"] == 0, -1000.0)
+    s.begin_step()
+    s.finish_step()
+    st = s.state(("pos", "vel", "mass", "kind"))
+    f = st["kind"] == 0
+    n_fluid_nb = s.ps.n_fluid_nb.to_numpy()[: len(f)]
+    lone = f & (st["pos"][:, 0] > 0.3)
+    assert lone.sum() == 1 and n_fluid_nb[lone][0] < s.prm.isolated_count[None]
+    momentum = np.abs((st["mass"][f, None] * st["vel"][f]).sum(0)).max()
+    if cs.lone_pairs == "both":
+        assert momentum < 1e-12, momentum
+    else:
+        assert momentum > 1e-3, momentum
+    assert cs.lone_pairs == {"auto": "own"}.get(rule, rule)
+
+
+def test_isolated_pairs_auto_is_both_once_air_is_in_the_flow():
+    cs = C.build(config.resolve(lone_case("auto")))
+    assert cs.lone_pairs == "own"
+    cs.set_phases_present([0, 1])
+    assert cs.lone_pairs == "both"
+    cs.set_phases_present([0])
+    assert cs.lone_pairs == "own"
+
+
 def test_an_obstacle_on_the_flume_bed_under_a_passing_wave_is_watertight(taichi_backend, tmp_path):
     """tests/cases/bed_step.yaml: the piston flume with a 0.12 m step on the bed in the wave's
     path. No particle gets into the step or the floor at any time (diagnostics in_walls), and
