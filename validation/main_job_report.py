@@ -51,6 +51,49 @@ def late_loads(run: Path, slam: tuple[float, float], after: float, tag: str) -> 
     return out
 
 
+def phase_mixing(run: Path) -> dict:
+    """Issue 24's mixing metric over the two-phase snapshots: water inside the air is a water
+    particle with more air than water among its fluid neighbours within the support (2h) and
+    fewer water neighbours than the isolated limit (a quarter of a full support's); as a
+    fraction of all water particles, the largest over the snapshots. And each phase's
+    particle balance (particle masses never change: the mass is the count): water escaped,
+    air seeded = in the window + removed."""
+    import meshio
+    from scipy.spatial import cKDTree
+
+    from taichi_sph.output.rundir import RunDir
+
+    rd = RunDir(run)
+    h, dx = rd.info["h"], rd.info["dx"]
+    full = np.pi * (2 * h) ** 2 / dx**2  # a full 2D support's neighbours
+    worst, at, majority = 0.0, None, 0
+    for t, path in rd.snapshots():
+        m = meshio.read(path)
+        fluid = np.asarray(m.point_data["kind"]) == 0
+        x = m.points[fluid, :2]
+        air = np.asarray(m.point_data["phase"])[fluid] == 1
+        if not air.any():
+            continue
+        tree = cKDTree(x)
+        water = np.nonzero(~air)[0]
+        near = tree.query_ball_point(x[water], 2 * h)
+        n_a = np.array([air[k].sum() for k in near])
+        n_w = np.array([len(k) - 1 for k in near]) - n_a
+        majority = max(majority, int((n_a > n_w).sum()))
+        inside = (n_a > n_w) & (n_w < 0.25 * full)
+        frac = float(inside.sum() / len(water))
+        if frac >= worst:
+            worst, at = frac, t
+    d = read_csv(run / "probes/diagnostics.csv")
+    return {
+        "water inside the air, largest fraction of the water": worst,
+        "... at [s]": at,
+        "water with more air than water neighbours, most in a snapshot": majority,
+        "water escaped (end)": int(d["escaped"][-1]),
+        "air in the window + removed (end)": int(d["air_particles"][-1] + d["air_removed"][-1]),
+    }
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("run", type=Path)
@@ -70,6 +113,7 @@ def main(argv=None) -> int:
         t_imp = f["impact [s]"]
         f.update(late_loads(run, (t_imp, t_imp + SLAM_S), t_imp + SLAM_S, "slam / after"))
         f.update(late_loads(run, IMPACT_STAGE, LATE_FROM, "18.3-19.5 s / after 19.5 s"))
+        f.update(phase_mixing(run))
         figures[str(run)] = f
         forces = read_csv(run / "probes/forces.csv")
         press = read_csv(run / "probes/pressure.csv")
