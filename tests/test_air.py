@@ -242,6 +242,39 @@ def test_air_that_leaves_the_window_is_removed_and_counted(tmp_path):
     assert abs(d["volume"][-1] / d["volume"][0] - 1) < 1e-2
 
 
+@pytest.mark.xfail(
+    strict=True,
+    reason="air pairs up at the interface: at H/dx = 8, 0.1 s after the column is released, 32 of "
+    "224 air particles have an air neighbour closer than dx/2 (down to 0.08 dx), 30 of them next "
+    "to water, at -25 to +50 Pa; the closed two-layer tank has none. The main job's FP2 spike "
+    "(-9.4 kPa at 19.44 s) reads such a clump. TIC's difference form for air-air pairs at the "
+    "interface was tried: the air went to -95 kPa (docs/validation.md)",
+)
+def test_air_next_to_a_moving_water_surface_keeps_its_spacing(tmp_path):
+    """A column collapsing under a window of air (H/dx = 8, to 0.1 s): no two air particles
+    closer than dx/2 in any snapshot."""
+    from scipy.spatial import cKDTree
+
+    cfg = {
+        "case": {"name": "window", "end_time": 0.1, "reference_depth": 0.2},
+        "resolution": {"h_over_dx": 8},
+        "fluid": [{"name": "water", "box": [0.0, 0.0, 0.2, 0.2]}],
+        "walls": [{"name": "tank", "type": "tank", "box": [0.0, 0.0, 0.6, 0.4]}],
+        "air": {"region": "window", "window": [0.0, 0.0, 0.6, 0.3], "start_time": 0.0},
+        "output": {"snapshot_interval": 0.025},
+    }
+    res, run = simulate(cfg, tmp_path, "window")
+    assert res.returncode == 0, res.stderr
+    dx = json.loads((run / "run.json").read_text())["dx"]
+    closest = []
+    for path in sorted(glob.glob(str(run / "snapshots/*.vtu"))):
+        m = meshio.read(path)
+        air = (m.point_data["kind"] == 0) & (m.point_data["phase"] == 1)
+        d, _ = cKDTree(m.points[air, :2]).query(m.points[air, :2], 2)
+        closest.append(d[:, 1].min() / dx)
+    assert min(closest) > 0.5, closest
+
+
 # ---------------------------------------------------------------- mistakes
 @pytest.mark.parametrize(
     "air, words",
