@@ -5,7 +5,8 @@ python -m benchmarks.particles_per_second [--arch cpu] [--sizes 10000,40000,1600
                                           [--case CASE.yaml] [--json PATH] [--profile]
 Runs the Buchner dam break (or --case, e.g. configs/hydrostatic_3d.yaml for a 3D figure) scaled to
 about each particle count (fluid and ghosts), warms up (compiles), then times `steps` full steps.
-Prints a table; writes a JSON list of records.
+Prints a table, with what crosses between host and device per step; writes a JSON list of
+records.
 """
 
 import argparse
@@ -27,6 +28,50 @@ def print_profile(wall: float) -> None:
     ti.profiler.print_kernel_profiler_info("count")
     total = ti.profiler.get_kernel_profiler_total_time()
     print(f"    kernels {total:.2f} s of {wall:.2f} s wall ({100 * total / wall:.0f} %)")
+
+
+class HostTransfers:
+    """Counts the host<->device transfers Python makes while active: whole-field copies
+    (to_numpy / from_numpy, with their bytes) and single-element reads and writes (x[None]),
+    each a transfer and a sync on a GPU. A kernel's return value (a count) is one more, not
+    counted here."""
+
+    def __enter__(self):
+        from taichi.lang.field import ScalarField
+        from taichi.lang.matrix import MatrixField
+
+        self.copies = self.elements = self.bytes = 0
+        self._saved = []
+
+        def wrap(cls, name, count):
+            orig = getattr(cls, name)
+
+            def counted(field, *args, **kwargs):
+                out = orig(field, *args, **kwargs)
+                count(args, out)
+                return out
+
+            self._saved.append((cls, name, orig))
+            setattr(cls, name, counted)
+
+        def copy(args, out):
+            self.copies += 1
+            arr = out if isinstance(out, np.ndarray) else args[0]
+            self.bytes += int(getattr(arr, "nbytes", 0))
+
+        def element(args, out):
+            self.elements += 1
+
+        for cls in (ScalarField, MatrixField):
+            wrap(cls, "to_numpy", copy)
+            wrap(cls, "from_numpy", copy)
+            wrap(cls, "__getitem__", element)
+            wrap(cls, "__setitem__", element)
+        return self
+
+    def __exit__(self, *exc):
+        for cls, name, orig in reversed(self._saved):
+            setattr(cls, name, orig)
 
 
 def field_bytes(objects) -> int:
@@ -127,8 +172,9 @@ def main(argv=None):
 
             ti.profiler.clear_kernel_profiler_info()
         w0 = time.perf_counter()
-        for _ in range(a.steps):
-            solver.step()
+        with HostTransfers() as moved:
+            for _ in range(a.steps):
+                solver.step()
         solver.ps.n.to_numpy()
         wall = time.perf_counter() - w0
         n = solver.case.counts["total"]
@@ -146,6 +192,10 @@ def main(argv=None):
             "positions": a.positions,
             "bytes_per_particle": bytes_per_particle(solver),
             "kernels_compiled": compiled_kernels(),
+            # what crosses between host and device per step (issue: only probe samples may)
+            "host_copies_per_step": moved.copies / a.steps,
+            "host_copy_bytes_per_step": moved.bytes / a.steps,
+            "host_element_accesses_per_step": moved.elements / a.steps,
         }
         records.append(rec)
         print(
@@ -154,6 +204,11 @@ def main(argv=None):
             f"{rec['particle_steps_per_s']:10.3g} particle-steps/s  (warm-up {compile_s:.1f} s,"
             f" {rec['kernels_compiled']} kernels compiled)",
             flush=True,
+        )
+        print(
+            f"    host<->device per step: {rec['host_copies_per_step']:.1f} field copies"
+            f" ({rec['host_copy_bytes_per_step']:.0f} B), "
+            f"{rec['host_element_accesses_per_step']:.1f} single-element reads/writes"
         )
         if a.profile:
             print_profile(wall)
