@@ -217,19 +217,25 @@ def test_a_branch_adds_air_to_a_single_phase_precursor(tmp_path):
     assert np.allclose(a["air"][-5:], b["air"][-5:], rtol=0, atol=1e-9)
 
 
+def column_under_air(end_time: float, window_top: float, output: dict) -> dict:
+    """A 0.2 m water column in a 0.6 m x 0.4 m tank, air in a window up to `window_top` from
+    the start (H/dx = 8)."""
+    return {
+        "case": {"name": "window", "end_time": end_time, "reference_depth": 0.2},
+        "resolution": {"h_over_dx": 8},
+        "fluid": [{"name": "water", "box": [0.0, 0.0, 0.2, 0.2]}],
+        "walls": [{"name": "tank", "type": "tank", "box": [0.0, 0.0, 0.6, 0.4]}],
+        "air": {"region": "window", "window": [0.0, 0.0, 0.6, window_top], "start_time": 0.0},
+        "output": output,
+    }
+
+
 def test_air_that_leaves_the_window_is_removed_and_counted(tmp_path):
     """A column of water collapses under a window of air: the air it pushes out of the window
     is removed (air_removed), none is left outside, the water's volume is kept (within 1 %: its
     dynamic pressure, about rho g H, compresses it by up to 1 % at c0 = 10 sqrt(gH))."""
-    cfg = {
-        "case": {"name": "window", "end_time": 0.15, "reference_depth": 0.2},
-        "resolution": {"h_over_dx": 8},
-        "fluid": [{"name": "water", "box": [0.0, 0.0, 0.2, 0.2]}],
-        "walls": [{"name": "tank", "type": "tank", "box": [0.0, 0.0, 0.6, 0.4]}],
-        "air": {"region": "window", "window": [0.0, 0.0, 0.6, 0.25], "start_time": 0.0},
-        "output": {"diagnostics_interval": 0.01},
-        "runtime": {"threads": 1},
-    }
+    cfg = column_under_air(0.15, 0.25, {"diagnostics_interval": 0.01})
+    cfg["runtime"] = {"threads": 1}
     res, run = simulate(cfg, tmp_path, "window")
     assert res.returncode == 0, res.stderr
     d = load_probe_csv(run / "probes/diagnostics.csv")
@@ -255,14 +261,7 @@ def test_air_next_to_a_moving_water_surface_keeps_its_spacing(tmp_path):
     closer than dx/2 in any snapshot."""
     from scipy.spatial import cKDTree
 
-    cfg = {
-        "case": {"name": "window", "end_time": 0.1, "reference_depth": 0.2},
-        "resolution": {"h_over_dx": 8},
-        "fluid": [{"name": "water", "box": [0.0, 0.0, 0.2, 0.2]}],
-        "walls": [{"name": "tank", "type": "tank", "box": [0.0, 0.0, 0.6, 0.4]}],
-        "air": {"region": "window", "window": [0.0, 0.0, 0.6, 0.3], "start_time": 0.0},
-        "output": {"snapshot_interval": 0.025},
-    }
+    cfg = column_under_air(0.1, 0.3, {"snapshot_interval": 0.025})
     res, run = simulate(cfg, tmp_path, "window")
     assert res.returncode == 0, res.stderr
     dx = json.loads((run / "run.json").read_text())["dx"]

@@ -74,14 +74,12 @@ def phase_mixing(run: Path) -> dict:
         air = np.asarray(m.point_data["phase"])[fluid] == 1
         if not air.any():
             continue
-        tree = cKDTree(x)
-        water = np.nonzero(~air)[0]
-        near = tree.query_ball_point(x[water], 2 * h)
-        n_a = np.array([air[k].sum() for k in near])
-        n_w = np.array([len(k) - 1 for k in near]) - n_a
+        xw = x[~air]
+        n_a = cKDTree(x[air]).query_ball_point(xw, 2 * h, return_length=True)
+        n_w = cKDTree(xw).query_ball_point(xw, 2 * h, return_length=True) - 1  # not itself
         majority = max(majority, int((n_a > n_w).sum()))
         inside = (n_a > n_w) & (n_w < 0.25 * full)
-        frac = float(inside.sum() / len(water))
+        frac = float(inside.sum() / len(xw))
         if frac >= worst:
             worst, at = frac, t
     d = read_csv(run / "probes/diagnostics.csv")
