@@ -248,29 +248,54 @@ def test_air_that_leaves_the_window_is_removed_and_counted(tmp_path):
     assert abs(d["volume"][-1] / d["volume"][0] - 1) < 1e-2
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="air pairs up at the interface: at H/dx = 8, 0.1 s after the column is released, 32 of "
-    "224 air particles have an air neighbour closer than dx/2 (down to 0.08 dx), 30 of them next "
-    "to water, at -25 to +50 Pa; the closed two-layer tank has none. The main job's FP2 spike "
-    "(-9.4 kPa at 19.44 s) reads such a clump. TIC's difference form for air-air pairs at the "
-    "interface was tried: the air went to -95 kPa (docs/validation.md)",
-)
-def test_air_next_to_a_moving_water_surface_keeps_its_spacing(tmp_path):
-    """A column collapsing under a window of air (H/dx = 8, to 0.1 s): no two air particles
-    closer than dx/2 in any snapshot."""
+def air_spacing(run) -> tuple[list, list]:
+    """Per snapshot: the closest distance between two air particles [dx] and how many air
+    particles have an air neighbour closer than dx/2."""
     from scipy.spatial import cKDTree
 
-    cfg = column_under_air(0.1, 0.3, {"snapshot_interval": 0.025})
-    res, run = simulate(cfg, tmp_path, "window")
-    assert res.returncode == 0, res.stderr
     dx = json.loads((run / "run.json").read_text())["dx"]
-    closest = []
+    closest, close = [], []
     for path in sorted(glob.glob(str(run / "snapshots/*.vtu"))):
         m = meshio.read(path)
         air = (m.point_data["kind"] == 0) & (m.point_data["phase"] == 1)
         d, _ = cKDTree(m.points[air, :2]).query(m.points[air, :2], 2)
         closest.append(d[:, 1].min() / dx)
+        close.append(int(np.count_nonzero(d[:, 1] < 0.5 * dx)))
+    return closest, close
+
+
+@pytest.fixture(scope="module")
+def column_spacing(tmp_path_factory):
+    """A column collapsing under a window of air (H/dx = 8, to 0.1 s, snapshots every 25 ms),
+    with the acoustic interface term (k = 1)."""
+    cfg = column_under_air(0.1, 0.3, {"snapshot_interval": 0.025})
+    cfg["scheme"] = {"interface_dissipation": 1.0}
+    res, run = simulate(cfg, tmp_path_factory.mktemp("spacing"), "window")
+    assert res.returncode == 0, res.stderr
+    return air_spacing(run)
+
+
+def test_the_acoustic_interface_term_keeps_air_from_pairing_up(column_spacing):
+    """numerics §13, scheme.interface_dissipation = 1: air a kernel ahead of the moving water
+    keeps its spacing. Measured: at most 4 air particles closer than dx/2 to
+    another, none closer than 0.44 dx; without the term (k = 0) 32 of 224 and 0.08 dx, the air
+    particles crossing each other at up to 1.3 m/s."""
+    closest, close = column_spacing
+    assert min(closest) > 0.3, closest
+    assert max(close) <= 8, close
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="with the acoustic interface term 4 of 212 air particles come within dx/2 of another"
+    " (0.44 dx) by 0.1 s; at H/dx = 16, 0.3 s after release, up to 37 of 870 (0.16 dx); 97 and"
+    " 0.01 dx without the term (the default, k = 0: 32 of 224 and 0.08 dx at H/dx = 8)."
+    " Background pressure, tension-free interface pairs and full interface shifting were tried"
+    " and not kept (docs/validation.md)",
+)
+def test_air_next_to_a_moving_water_surface_keeps_its_spacing(column_spacing):
+    """No two air particles closer than dx/2 in any snapshot."""
+    closest, _ = column_spacing
     assert min(closest) > 0.5, closest
 
 
@@ -400,3 +425,54 @@ def test_a_dam_break_in_air_stays_stable_and_the_phases_apart(tmp_path):
         nb = tree.query_ball_point(x[i], 2 * 0.02 * 2)  # the support, 2h = 4 dx
         mixed += np.mean(ph[nb] == 1) > 0.5
     assert mixed < 0.02 * len(interior), (mixed, len(interior))
+
+
+# ---------------------------------------------------------------- pairs across the interface
+def mixed_block(k: float) -> dict:
+    """A 10 x 10 block of water inside a frame of air, no gravity, 10 dx from every wall, TIC
+    off (the sum form throughout): every force is a pair force."""
+    frame = [[0.15, 0.1, 0.45, 0.2], [0.15, 0.3, 0.45, 0.4], [0.15, 0.2, 0.25, 0.3],
+             [0.35, 0.2, 0.45, 0.3]]  # fmt: skip
+    return {
+        "case": {"name": "mixed", "end_time": 1.0, "reference_depth": 0.1},
+        "resolution": {"h_over_dx": 10},
+        "physics": {"gravity": [0.0, 0.0], "u_ref": 1.0},
+        "fluid": [{"name": "water", "box": [0.25, 0.2, 0.35, 0.3]}]
+        + [{"name": f"air{n}", "box": b, "phase": "air"} for n, b in enumerate(frame)],
+        "walls": [{"name": "tank", "type": "tank", "box": [0.0, 0.0, 0.6, 0.5]}],
+        "scheme": {"tic": False, "interface_dissipation": k},
+    }
+
+
+def step_with_random_velocities(k: float):
+    """One step from random velocities (0.1 m/s); the particles' momenta before and after."""
+    from taichi_sph.runner.solver import Solver
+    from taichi_sph.setup import case as C
+
+    cs = C.build(resolve(mixed_block(k)))
+    a = cs.arrays
+    fl = a["kind"] == 0
+    a["vel"][fl] = np.random.default_rng(3).normal(0.0, 0.1, (fl.sum(), 2))
+    s = Solver(cs)
+    before = s.state(("vel", "mass", "kind", "phase"))
+    s.begin_step()
+    s.finish_step()
+    after = s.state(("vel", "mass", "kind", "phase"))
+    return before, after
+
+
+def test_the_acoustic_interface_term_conserves_momentum_pair_by_pair(taichi_backend):
+    """numerics §13: the term is the same on both sides of a water-air pair, so one step from
+    random velocities keeps the total momentum to round-off (measured 1.2e-16 kg m/s), while
+    it changes the air's by 1.0e-5 kg m/s, 1.7 % of the air's momentum (it acts)."""
+
+    def momentum(st, phase=None):
+        sel = (st["kind"] == 0) & ((st["phase"] == phase) if phase is not None else True)
+        return (st["mass"][sel, None] * st["vel"][sel]).sum(0)
+
+    b1, a1 = step_with_random_velocities(1.0)
+    _, a0 = step_with_random_velocities(0.0)
+    fl = b1["kind"] == 0
+    scale = (b1["mass"][fl, None] * np.abs(b1["vel"][fl])).sum()
+    assert np.abs(momentum(a1) - momentum(b1)).max() < 1e-12 * scale
+    assert np.abs(momentum(a1, 1) - momentum(a0, 1)).max() > 1e-3 * np.abs(momentum(b1, 1)).max()

@@ -65,6 +65,7 @@ class Solver:
             eos_floor=sch.eos_floor,
             shift_at_walls=sch.shift_at_walls,
             interface_pressure=sch.interface_pressure,
+            interface_dissipation=sch.interface_dissipation,
             isolated_pairs=case.lone_pairs,
         )
         self.grid = CellGrid(self.ps, case.domain_lo, case.domain_hi, 2.0 * case.h)  # support 2h

@@ -56,6 +56,14 @@ def interface_pressure(p_i, rho_i, p_j, rho_j):
     return (rho_j * p_i + rho_i * p_j) / (rho_i + rho_j)
 
 
+@ti.func
+def interface_acoustic_dissipation(z_i, z_j, u_ji, r_ji, d):
+    """Z_i Z_j / (Z_i + Z_j) (u_i - u_j).(r_j - r_i)/|r|, Z = rho c: the pressure the linear
+    acoustic Riemann solution adds between two media closing at that speed, negative when they
+    part (numerics §13). It damps the air's motion against the water next to it."""
+    return z_i * z_j / (z_i + z_j) * (-u_ji.dot(r_ji) / d)
+
+
 @ti.data_oriented
 class DeltaPlusScheme:
     def __init__(self, particles: Particles, grid: CellGrid, params, damping: DampingRegions):
@@ -188,6 +196,11 @@ class DeltaPlusScheme:
             acc.interface = 1
             if self.prm.interface_weighted[None] == 1:  # p_i + p_j -> 2 p_ij (numerics §13)
                 p_j = 2.0 * interface_pressure(acc.p_i, acc.rho_i, p_j, rho_j) - acc.p_i
+            k = self.prm.interface_dissipation[None]
+            if k > 0.0 and d > 0.0:  # p_ij += k D_ij on both sides of the pair (numerics §13)
+                z_i = acc.rho_i * self.ps.c0[acc.phase]
+                z_j = rho_j * self.ps.c0[self.ps.phase[j]]
+                p_j += 2.0 * k * interface_acoustic_dissipation(z_i, z_j, u_ji, r_ji, d)
         if kind == GHOST:
             p_j, _ = self.ps.ghost_state(j, acc.phase)
             acc.wall_dir += gw * v_j

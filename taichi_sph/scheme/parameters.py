@@ -24,6 +24,7 @@ class SchemeParams:
         self.eos_floor = f()
         self.shift_away = f(ti.i32)
         self.interface_weighted = f(ti.i32)  # numerics §13
+        self.interface_dissipation = f()  # numerics §13
         self.lone_pairs = f(ti.i32)  # numerics §8: isolated_pairs = both
 
     def set(
@@ -48,6 +49,7 @@ class SchemeParams:
         eos_floor=1e-6,
         shift_at_walls="tangential",
         interface_pressure="sum",
+        interface_dissipation=0.0,
         isolated_pairs="own",
     ) -> None:
         self.dx[None], self.h[None] = dx, h
@@ -65,5 +67,6 @@ class SchemeParams:
         self.eos_floor[None] = eos_floor
         self.shift_away[None] = int(shift_at_walls == "away")
         self.interface_weighted[None] = int(interface_pressure == "density_weighted")
+        self.interface_dissipation[None] = interface_dissipation
         self.lone_pairs[None] = int(isolated_pairs == "both")
         self.isolated_count[None] = int(math.ceil(isolated_fraction * K.support_count(dim, dx, h)))

@@ -60,6 +60,7 @@ class Scheme:
     eos_floor: float
     shift_at_walls: str
     interface_pressure: str = "sum"  # numerics §13
+    interface_dissipation: float = 0.0  # numerics §13
     surface_tension: str = "release"  # numerics §8
     wall_crossing: str = "return"  # numerics §8
     isolated_pairs: str = "auto"  # numerics §8; resolved by Case.lone_pairs  # numerics §8
@@ -373,6 +374,7 @@ def _scheme(cfg: dict, h: float, dx: float, mach: float) -> Scheme:
         eos_floor=s["eos_floor"],
         shift_at_walls=s["shift_at_walls"],
         interface_pressure=s["interface_pressure"],
+        interface_dissipation=s["interface_dissipation"],
         surface_tension=s["surface_tension"],
         wall_crossing=s["wall_crossing"],
         isolated_pairs=s["isolated_pairs"],

@@ -306,6 +306,11 @@ SCHEMA = Section({
                                   " the air feels the water's interface pressure), density_weighted"
                                   " = Hu & Adams 2006 (hydrostatics right; unstable in a dam break),"
                                   " numerics §13", "str", choices=("sum", "density_weighted")),
+        "interface_dissipation": Key(0.0, "-", "k of the acoustic dissipation added to a water-air"
+                                     " pair's pressure, k Z_i Z_j / (Z_i + Z_j) times the pair's"
+                                     " closing speed (Z = rho c; k = 1 is the linear acoustic"
+                                     " Riemann solution); 0 = off, the default until it passes the main"
+                                     " job's late-load check (numerics §13)", min=0.0, max=4.0),
         "lambda_surface": Key(0.2, "-", "lambda <= this: free surface (numerics §4)", min=0.0, max=1.0),
         "lambda_interior": Key(0.75, "-", "lambda > this: interior", min=0.0, max=1.5),
         "lambda_splash": Key(0.4, "-", "lambda < this: splash particle, not shifted", min=0.0,
