@@ -444,21 +444,25 @@ def mixed_block(k: float) -> dict:
     }
 
 
-def step_with_random_velocities(k: float):
-    """One step from random velocities (0.1 m/s); the particles' momenta before and after."""
+def steps_from_random_velocities():
+    """One step with k = 1 and the same step again with k = 0 (a run-time constant, one
+    solver), from random velocities (0.1 m/s): the states before and after each."""
     from taichi_sph.runner.solver import Solver
     from taichi_sph.setup import case as C
 
-    cs = C.build(resolve(mixed_block(k)))
+    cs = C.build(resolve(mixed_block(1.0)))
     a = cs.arrays
     fl = a["kind"] == 0
     a["vel"][fl] = np.random.default_rng(3).normal(0.0, 0.1, (fl.sum(), 2))
     s = Solver(cs)
-    before = s.state(("vel", "mass", "kind", "phase"))
-    s.begin_step()
-    s.finish_step()
-    after = s.state(("vel", "mass", "kind", "phase"))
-    return before, after
+    before = s.state()
+    meta = {"t": s.t, "steps": s.steps, "acc_max": s.acc_max, "air_seeded": s.air_seeded}
+    s.step()
+    with_term = s.state()
+    s.load_state({k: v.copy() for k, v in before.items()}, meta)
+    s.prm.interface_dissipation[None] = 0.0
+    s.step()
+    return before, with_term, s.state()
 
 
 def test_the_acoustic_interface_term_conserves_momentum_pair_by_pair(taichi_backend):
@@ -470,8 +474,7 @@ def test_the_acoustic_interface_term_conserves_momentum_pair_by_pair(taichi_back
         sel = (st["kind"] == 0) & ((st["phase"] == phase) if phase is not None else True)
         return (st["mass"][sel, None] * st["vel"][sel]).sum(0)
 
-    b1, a1 = step_with_random_velocities(1.0)
-    _, a0 = step_with_random_velocities(0.0)
+    b1, a1, a0 = steps_from_random_velocities()
     fl = b1["kind"] == 0
     scale = (b1["mass"][fl, None] * np.abs(b1["vel"][fl])).sum()
     assert np.abs(momentum(a1) - momentum(b1)).max() < 1e-12 * scale
