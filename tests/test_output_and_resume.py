@@ -207,6 +207,25 @@ def test_branch_from_a_checkpoint_continues_bit_identically_or_with_new_scheme(f
     assert res.returncode == 2 and "resolution" in res.stderr and "Traceback" not in res.stderr
 
 
+def test_a_branch_with_a_finer_snapshot_interval_writes_them_from_the_branch_on(tmp_path):
+    """--branch-from --set output.snapshot_interval=0.05 on a parent written every 0.25 s: the
+    branch's snapshots start one new interval after the branch, not at the parent's next
+    0.25 s mark (before, the branch kept the parent's schedule: its first snapshot came
+    0.1 s after the branch at 0.4 s)."""
+    parent, child = tmp_path / "parent", tmp_path / "child"
+    assert simulate(parent, "--end-time", "0.4").returncode == 0
+    t_branch = json.loads((parent / "checkpoints/latest.json").read_text())["t"]
+    res = simulate(
+        child, "--end-time", "0.6", "--branch-from", str(parent),
+        "--set", "output.snapshot_interval=0.05",
+    )  # fmt: skip
+    assert res.returncode == 0, res.stderr
+    snaps = json.loads((child / "checkpoints/latest.json").read_text())["snapshots"]
+    after = np.array([t for t, _ in snaps if t > t_branch + 1e-9])
+    assert after[0] - t_branch < 0.05 + 0.01, after
+    assert np.all(np.diff(after) < 0.05 + 0.01), after
+
+
 def test_a_finished_run_resumes_from_its_end_to_a_later_end_time(full_run, tmp_path):
     """The last state is checkpointed: going on to a later end time starts at the old end (not
     at the last periodic checkpoint) and gives the uninterrupted run's records."""

@@ -152,7 +152,17 @@ class Simulation:
         arrays, meta = found
         self.solver.load_state(arrays, meta)
         self.next = meta["next"]
-        self.next["ckpt"] = meta["t"] + 1e-9  # do not rewrite the checkpoint we start from
+        oc, t = self.out_cfg, meta["t"]
+        intervals = {"probe": oc["probe_interval"], "diag": oc["diagnostics_interval"],
+                     "snap": oc["snapshot_interval"]}  # fmt: skip
+        for key, interval in intervals.items():
+            # an interval a branch (or resume) changed counts from here, not from the
+            # parent's schedule; an unchanged one keeps its saved next time
+            if interval > 0:
+                self.next[key] = min(
+                    self.next[key], (math.floor(t / interval + 1e-9) + 1) * interval
+                )
+        self.next["ckpt"] = t + 1e-9  # do not rewrite the checkpoint we start from
         self.snapshots = [tuple(e) for e in meta["snapshots"]]
         for csv in (self.run_dir / "probes").glob("*.csv"):
             output.truncate_csv(csv, meta["t"])
