@@ -428,9 +428,9 @@ def test_a_dam_break_in_air_stays_stable_and_the_phases_apart(tmp_path):
 
 
 # ---------------------------------------------------------------- pairs across the interface
-def mixed_block(k: float) -> dict:
+def mixed_block() -> dict:
     """A 10 x 10 block of water inside a frame of air, no gravity, 10 dx from every wall, TIC
-    off (the sum form throughout): every force is a pair force."""
+    off (the sum form throughout): every force is a pair force. The acoustic term on (k = 1)."""
     frame = [[0.15, 0.1, 0.45, 0.2], [0.15, 0.3, 0.45, 0.4], [0.15, 0.2, 0.25, 0.3],
              [0.35, 0.2, 0.45, 0.3]]  # fmt: skip
     return {
@@ -440,7 +440,7 @@ def mixed_block(k: float) -> dict:
         "fluid": [{"name": "water", "box": [0.25, 0.2, 0.35, 0.3]}]
         + [{"name": f"air{n}", "box": b, "phase": "air"} for n, b in enumerate(frame)],
         "walls": [{"name": "tank", "type": "tank", "box": [0.0, 0.0, 0.6, 0.5]}],
-        "scheme": {"tic": False, "interface_dissipation": k},
+        "scheme": {"tic": False, "interface_dissipation": 1.0},
     }
 
 
@@ -450,7 +450,7 @@ def steps_from_random_velocities():
     from taichi_sph.runner.solver import Solver
     from taichi_sph.setup import case as C
 
-    cs = C.build(resolve(mixed_block(1.0)))
+    cs = C.build(resolve(mixed_block()))
     a = cs.arrays
     fl = a["kind"] == 0
     a["vel"][fl] = np.random.default_rng(3).normal(0.0, 0.1, (fl.sum(), 2))

@@ -89,10 +89,15 @@ class Simulation:
         return LiveView(self.solver.ps, lo, hi, p_floor, self.case.dx)
 
     # ------------------------------------------------------------------ schedule
+    @staticmethod
+    def _next_after(t: float, interval: float) -> float:
+        """The first multiple of `interval` after t (t itself where interval is 0)."""
+        return (math.floor(t / interval + 1e-9) + 1) * interval if interval > 0 else t
+
     def _due(self, key: str, interval: float, t: float) -> bool:
         if t + 1e-12 < self.next[key]:
             return False
-        self.next[key] = (math.floor(t / interval + 1e-9) + 1) * interval if interval > 0 else t
+        self.next[key] = self._next_after(t, interval)
         return True
 
     def _record(self) -> None:
@@ -159,9 +164,7 @@ class Simulation:
             # an interval a branch (or resume) changed counts from here, not from the
             # parent's schedule; an unchanged one keeps its saved next time
             if interval > 0:
-                self.next[key] = min(
-                    self.next[key], (math.floor(t / interval + 1e-9) + 1) * interval
-                )
+                self.next[key] = min(self.next[key], self._next_after(t, interval))
         self.next["ckpt"] = t + 1e-9  # do not rewrite the checkpoint we start from
         self.snapshots = [tuple(e) for e in meta["snapshots"]]
         for csv in (self.run_dir / "probes").glob("*.csv"):
