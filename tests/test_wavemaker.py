@@ -283,3 +283,19 @@ def build_signal(cfg):
     return wm.from_config(
         cfg["wavemaker"], cfg["case"]["reference_depth"], G, Path(cfg["_source"]).parent
     )
+
+
+@pytest.mark.parametrize(
+    "case, ends",
+    [("tests/cases/deck_short.yaml", (2.6, 2.55)), ("configs/h065.yaml", (19.6, 19.55, 18.0))],
+)
+def test_the_domain_does_not_depend_on_the_end_time(case, ends):
+    # The domain's room for the piston's stroke once came from the stroke sampled on a grid
+    # that spanned [0, end_time], so two branches with end times 19.6 and 19.55 s had grids
+    # 1e-7 m apart, summed their neighbours in another order and parted by round-off.
+    domains = []
+    for end in ends:
+        c = build(load_case(ROOT / case, [f"case.end_time={end}", "resolution.h_over_dx=25"]))
+        domains.append(np.concatenate([c.domain_lo, c.domain_hi]))
+    for d in domains[1:]:
+        assert np.array_equal(d, domains[0])

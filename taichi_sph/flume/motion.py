@@ -65,7 +65,9 @@ class Paddle:
     def __init__(self, signal, dim: int, end_time: float):
         self.signal = signal
         self.extent = np.zeros(dim)
-        self.extent[0] = signal.stroke(end_time)
+        # a record's whole stroke, so that the domain (and the grid) is the same for every end
+        # time and a branch or resume to another end time stays bit-identical
+        self.extent[0] = signal.stroke(end_time if math.isinf(signal.t_end) else signal.t_end)
         self._e = np.eye(dim)[0]
 
     def state(self, t: float):

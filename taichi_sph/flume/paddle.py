@@ -175,9 +175,11 @@ class PaddleSignal:
     def _raw(self, t):
         raise NotImplementedError
 
-    def stroke(self, t_end: float, samples: int = 20001) -> float:
-        x = self.state(np.linspace(0.0, min(t_end, self.t_end), samples))[0]
-        return float(np.max(np.abs(x)))
+    def stroke(self, t_end: float, step: float = 1e-3) -> float:
+        """max |x| over [0, t_end] (the whole record where it is shorter), sampled every `step`
+        seconds from 0: a fixed grid, so a longer run sees the same samples and more."""
+        t = np.arange(0.0, min(t_end, self.t_end) + 0.5 * step, step)
+        return float(np.max(np.abs(self.state(t)[0])))
 
 
 class FileSignal(PaddleSignal):

@@ -343,8 +343,9 @@ def _domain(cfg: dict, arrays: dict, h: float, walls: list, dim: int):
     lo = lo - 0.1 * span - 2 * h
     hi = hi + 0.1 * span + 2 * h
     hi[dim - 1] += span[dim - 1]  # room for splashes above the walls
-    for w in walls:  # room for the stroke of moving walls
-        lo, hi = lo - w.motion.extent, hi + w.motion.extent
+    for w in walls:  # room for the stroke of moving walls, in whole kernel supports (2 h)
+        room = np.ceil(np.asarray(w.motion.extent) / (2 * h)) * (2 * h)
+        lo, hi = lo - room, hi + room
     return lo, hi
 
 
