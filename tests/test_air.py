@@ -479,3 +479,42 @@ def test_the_acoustic_interface_term_conserves_momentum_pair_by_pair(taichi_back
     scale = (b1["mass"][fl, None] * np.abs(b1["vel"][fl])).sum()
     assert np.abs(momentum(a1) - momentum(b1)).max() < 1e-12 * scale
     assert np.abs(momentum(a1, 1) - momentum(a0, 1)).max() > 1e-3 * np.abs(momentum(b1, 1)).max()
+
+
+def test_stray_air_holds_no_tension_while_a_pocket_of_air_keeps_its_own(taichi_backend):
+    """numerics §8 and §13, isolated_pairs: both (auto with air). Air expanded 6 % (about
+    -8 kPa): four particles on their own (isolated: 3 air neighbours) are back at p >= 0 after
+    one step, while a 10 x 10 pocket of the same air keeps its expansion in its interior.
+    Before, the four kept their -8.8 kPa: stray air that a deck sensor read after the water had
+    left (the main job with the acoustic term, docs/validation.md)."""
+    from taichi_sph.runner.solver import Solver
+    from taichi_sph.setup import case as C
+
+    dx = 0.01
+    raw = {
+        "case": {"name": "stray", "end_time": 1.0, "reference_depth": 0.1},
+        "resolution": {"h_over_dx": 10},
+        "physics": {"gravity": [0.0, 0.0], "u_ref": 1.0},
+        "fluid": [
+            {"name": "water", "box": [0.05, 0.05, 0.15, 0.15]},
+            {"name": "pocket", "box": [0.3, 0.2, 0.4, 0.3], "phase": "air"},
+            {"name": "stray", "box": [0.5, 0.05, 0.5 + 2 * dx, 0.05 + 2 * dx], "phase": "air"},
+        ],
+        "walls": [{"name": "tank", "type": "tank", "box": [0.0, 0.0, 0.6, 0.5]}],
+        "scheme": {"tic": False},
+    }
+    cs = C.build(resolve(raw))
+    a = cs.arrays
+    air = (a["kind"] == 0) & (a["phase"] == 1)
+    a["rho"][air] *= 0.94
+    s = Solver(cs)
+    assert cs.lone_pairs == "both"
+    s.step()
+    s.begin_step()
+    st = s.state(("pos", "p", "kind", "phase"))
+    x, p = st["pos"], st["p"]
+    air = (st["kind"] == 0) & (st["phase"] == 1)  # (the step may reorder the particles)
+    stray = air & (x[:, 0] > 0.45)
+    core = air & (np.abs(x[:, 0] - 0.35) < 0.02) & (np.abs(x[:, 1] - 0.25) < 0.02)
+    assert stray.sum() == 4 and p[stray].min() >= 0.0, p[stray]
+    assert p[core].max() < -5e3, p[core]

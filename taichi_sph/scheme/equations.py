@@ -130,11 +130,11 @@ class DeltaPlusScheme:
     def release_surface_tension(self):
         """rho_i = max(rho_i, rho0) for water at a free surface after the step (numerics §8): on
         the surface itself, and in S_F unless a wetted wall holds it in tension (suction); not at
-        the interface with air, whose pressure the water must follow (with isolated_pairs: both,
-        except an isolated particle: a droplet)."""
+        the interface with air, whose pressure the water must follow. With isolated_pairs: both,
+        also an isolated particle of either phase: a droplet, or stray air (numerics §13)."""
         for i in range(self.ps.n[None]):
             if self.ps.kind[i] == FLUID and self.ps.tension_free[i] == 1:
-                self.ps.rho[i] = ti.max(self.ps.rho[i], self.ps.rho0[WATER])
+                self.ps.rho[i] = ti.max(self.ps.rho[i], self.ps.rho0[self.ps.phase[i]])
 
     @ti.func
     def renormalisation_pair(self, j, r_ji, d2, acc: ti.template()):
@@ -292,15 +292,14 @@ class DeltaPlusScheme:
                     if (acc.in_sf == 1 and ph == WATER) or acc.in_wall == 1:
                         grad_p -= acc.wall_tension + ti.min(p_i, 0.0) * acc.wall_dir
                 accel = g - grad_p / rho_i + alpha_i * h * c0 * rho0 / rho_i * acc.visc
-                # with isolated_pairs: both, a droplet holds no tension next to air either (§8)
+                # with isolated_pairs: both, a droplet holds no tension next to air either (§8),
+                # nor does stray air left behind by the water (§13)
                 self.ps.tension_free[i] = ti.cast(
-                    ph == WATER
-                    and (
-                        (self.prm.lone_pairs[None] == 1 and acc.isolated == 1 and acc.held == 0)
-                        or (
-                            acc.interface == 0
-                            and (self.ps.fs[i] == 1 or (acc.in_sf == 1 and acc.held == 0))
-                        )
+                    (self.prm.lone_pairs[None] == 1 and acc.isolated == 1 and acc.held == 0)
+                    or (
+                        ph == WATER
+                        and acc.interface == 0
+                        and (self.ps.fs[i] == 1 or (acc.in_sf == 1 and acc.held == 0))
                     ),
                     ti.i32,
                 )

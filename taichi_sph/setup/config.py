@@ -297,7 +297,7 @@ SCHEMA = Section({
                              " there (numerics §8)", "str", choices=("return", "keep")),
         "isolated_pairs": Key("auto", "-", "the max(p, 0) of an isolated particle's pairs: own ="
                               " on its own side; both = on both sides (equal and opposite), and"
-                              " an isolated water particle next to air is released of tension;"
+                              " an isolated particle (water next to air, or stray air) is released of tension;"
                               " auto = both while water and air are both present, own in single"
                               " phase (numerics §8; measured on the main job's late blow-up and"
                               " the dam break, docs/validation.md)", "str",
