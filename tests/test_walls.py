@@ -394,3 +394,42 @@ def test_water_that_got_into_a_deck_is_put_back_on_its_face(taichi_backend, cros
         assert depth.max() < 0.25, depth.max()
         assert speed < 1.5, speed  # started at 1.04 m/s
         assert s.returned >= 3
+
+
+@pytest.mark.parametrize("band", ["s_f", "surface"])
+def test_a_layer_thinner_than_the_kernel_hangs_under_a_lid_only_with_the_surface_band(
+    taichi_backend, band
+):
+    """numerics §8, scheme.surface_band. Three rows of water under a lid, in hydrostatic
+    tension (p = -rho g d at the lid), nothing below. The whole layer is within a kernel of its
+    free surface (S_F). With `surface` only the bottom row is free of tension and the lid
+    holds the layer: its force is the layer's weight within 8 % to 0.15 s (measured 0.956-1.053;
+    it drips from 0.2 s on, as a hanging layer must). With `s_f` no wall pulls the layer and
+    it falls off at once (lid force < 5 % of the weight from 0.03 s; measured 0.03 and 0)."""
+    from taichi_sph.output.probes import BodyForces
+    from taichi_sph.runner.solver import Solver
+    from taichi_sph.scheme import eos
+
+    dx, rows = 0.01, 3
+    raw = lid_box([{"name": "layer", "box": [0.0, 0.2 - rows * dx, 0.4, 0.2]}])
+    raw["scheme"] = {"surface_band": band}
+    cs = C.build(config.resolve(raw))
+    a, ph = cs.arrays, cs.phases[0]
+    w = a["kind"] == 0
+    p = -1000.0 * G * (a["pos"][w, 1] - (0.2 - rows * dx))
+    a["rho"][w] = eos.density_numpy(p, ph.rho0, ph.c0, ph.gamma)
+    a["mass"][w] = a["rho"][w] * dx**2
+    weight = a["mass"][w].sum() * G
+    s = Solver(cs)
+    forces = BodyForces(s.ps, s.grid, s.prm, [1], ["lid"])
+    held = []
+    while s.t < 0.15:
+        s.begin_step()
+        if s.t > 0.03:
+            held.append(-forces.sample()[1] / weight)
+        s.finish_step()
+    held = np.asarray(held)
+    if band == "surface":
+        assert np.all(np.abs(held - 1.0) < 0.08), (held.min(), held.max())
+    else:
+        assert np.all(np.abs(held) < 0.05), (held.min(), held.max())

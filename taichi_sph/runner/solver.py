@@ -67,6 +67,7 @@ class Solver:
             interface_pressure=sch.interface_pressure,
             interface_dissipation=sch.interface_dissipation,
             isolated_pairs=case.lone_pairs,
+            surface_band=sch.surface_band,
         )
         self.grid = CellGrid(self.ps, case.domain_lo, case.domain_hi, 2.0 * case.h)  # support 2h
         self.boundary = GhostBoundary(self.ps, self.grid, case.motions, self.prm)

@@ -281,6 +281,9 @@ class DeltaPlusScheme:
                 # (numerics §13)
                 use_difference = tic == 1 and p_i < 0.0 and acc.in_sf == 0 and acc.interface == 0
                 grad_p = tic_pressure_gradient(p_i, acc.sum_pgw, acc.sum_gw, use_difference)
+                # the band the free-surface rules act on: S_F or the surface (scheme.surface_band)
+                by_sf = self.prm.band_sf[None] == 1
+                near_surface = ti.select(by_sf, acc.in_sf, self.ps.fs[i])
                 # max(p, 0) pairs (numerics §8): nothing pulls a stray particle, and no wall
                 # pulls water at the free surface or water that got into it
                 if acc.isolated == 1:
@@ -289,7 +292,7 @@ class DeltaPlusScheme:
                     # pairs with isolated neighbours, as theirs (scheme.isolated_pairs: both)
                     if self.prm.lone_pairs[None] == 1 and not use_difference:
                         grad_p -= acc.lone_pgw + ti.min(p_i, 0.0) * acc.lone_gw
-                    if (acc.in_sf == 1 and ph == WATER) or acc.in_wall == 1:
+                    if (near_surface == 1 and ph == WATER) or acc.in_wall == 1:
                         grad_p -= acc.wall_tension + ti.min(p_i, 0.0) * acc.wall_dir
                 accel = g - grad_p / rho_i + alpha_i * h * c0 * rho0 / rho_i * acc.visc
                 # with isolated_pairs: both, a droplet holds no tension next to air either (§8),
@@ -299,7 +302,7 @@ class DeltaPlusScheme:
                     or (
                         ph == WATER
                         and acc.interface == 0
-                        and (self.ps.fs[i] == 1 or (acc.in_sf == 1 and acc.held == 0))
+                        and (self.ps.fs[i] == 1 or (near_surface == 1 and acc.held == 0))
                     ),
                     ti.i32,
                 )

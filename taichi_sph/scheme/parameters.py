@@ -26,6 +26,7 @@ class SchemeParams:
         self.interface_weighted = f(ti.i32)  # numerics §13
         self.interface_dissipation = f()  # numerics §13
         self.lone_pairs = f(ti.i32)  # numerics §8: isolated_pairs = both
+        self.band_sf = f(ti.i32)  # numerics §8: surface_band = s_f (1) or surface (0)
 
     def set(
         self,
@@ -51,6 +52,7 @@ class SchemeParams:
         interface_pressure="sum",
         interface_dissipation=0.0,
         isolated_pairs="own",
+        surface_band="s_f",
     ) -> None:
         self.dx[None], self.h[None] = dx, h
         self.a_d[None] = K.normalisation(dim, h)
@@ -69,4 +71,5 @@ class SchemeParams:
         self.interface_weighted[None] = int(interface_pressure == "density_weighted")
         self.interface_dissipation[None] = interface_dissipation
         self.lone_pairs[None] = int(isolated_pairs == "both")
+        self.band_sf[None] = int(surface_band == "s_f")
         self.isolated_count[None] = int(math.ceil(isolated_fraction * K.support_count(dim, dx, h)))

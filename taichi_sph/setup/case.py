@@ -63,7 +63,8 @@ class Scheme:
     interface_dissipation: float = 0.0  # numerics §13
     surface_tension: str = "release"  # numerics §8
     wall_crossing: str = "return"  # numerics §8
-    isolated_pairs: str = "auto"  # numerics §8; resolved by Case.lone_pairs  # numerics §8
+    isolated_pairs: str = "auto"  # numerics §8; resolved by Case.lone_pairs
+    surface_band: str = "s_f"  # numerics §8
 
 
 @dataclass
@@ -379,6 +380,7 @@ def _scheme(cfg: dict, h: float, dx: float, mach: float) -> Scheme:
         surface_tension=s["surface_tension"],
         wall_crossing=s["wall_crossing"],
         isolated_pairs=s["isolated_pairs"],
+        surface_band=s["surface_band"],
     )
 
 

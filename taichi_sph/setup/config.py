@@ -295,6 +295,12 @@ SCHEMA = Section({
                              " (behind its nearest ghost's row): return = it is put back on the"
                              " face and loses its velocity into the wall, keep = it is left"
                              " there (numerics §8)", "str", choices=("return", "keep")),
+        "surface_band": Key("s_f", "-", "the water the free-surface rules act on (no wall pulls"
+                            " it; surface_tension: release raises it to rho0 where no wetted"
+                            " face holds it): s_f = the free surface and within a kernel of it"
+                            " (S_F); surface = the free-surface particles only, so a layer"
+                            " under a deck thinner than the kernel can hang on it (numerics"
+                            " §8)", "str", choices=("s_f", "surface")),
         "isolated_pairs": Key("auto", "-", "the max(p, 0) of an isolated particle's pairs: own ="
                               " on its own side; both = on both sides (equal and opposite), and"
                               " an isolated particle (water next to air, or stray air) is released of tension;"
