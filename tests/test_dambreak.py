@@ -38,6 +38,9 @@ def metrics_f32(tmp_path_factory):
     return dambreak_metrics(run_apart(CONFIGS / "dambreak_buchner.yaml", out, *F32_CELL))
 
 
+# slow: a second H/dx = 40 dam break (229 s); the GPU form stays in the default suite through
+# test_rotating_square, test_numerics and test_backends (docs/validation.md)
+@pytest.mark.slow
 def test_float32_with_cell_positions_gives_the_float64_wall_pressures(metrics, metrics_f32):
     """The GPU form (float32 fields, cell positions; numerics §7) against float64: the P1 and
     P2 window means within 0.02 rho g H and the arrival within 0.02 in t sqrt(g/H)."""

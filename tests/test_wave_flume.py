@@ -50,6 +50,9 @@ def test_wave_height_within_10_percent_of_linear_piston_theory(run):
     assert abs(height(run) / H - 1) < 0.10, height(run)
 
 
+# slow: a second piston flume run (117 s); the GPU form stays in the default suite through
+# test_rotating_square, test_numerics and test_backends (docs/validation.md)
+@pytest.mark.slow
 def test_float32_with_cell_positions_gives_the_float64_wave_height(run, run_f32):
     """The GPU form (float32 fields, cell positions; numerics §7): the wave height at the gauge
     within 0.5 % of the float64 run's."""
