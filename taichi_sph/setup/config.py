@@ -303,8 +303,8 @@ SCHEMA = Section({
                             " §8)", "str", choices=("s_f", "surface")),
         "isolated_pairs": Key("auto", "-", "the max(p, 0) of an isolated particle's pairs: own ="
                               " on its own side; both = on both sides (equal and opposite), and"
-                              " an isolated particle (water next to air, or stray air) is released of tension;"
-                              " auto = both while water and air are both present, own in single"
+                              " an isolated particle (water next to air, or stray air) is"
+                              " released of tension; auto = both while water and air are both present, own in single"
                               " phase (numerics §8; measured on the main job's late blow-up and"
                               " the dam break, docs/validation.md)", "str",
                               choices=("auto", "own", "both")),
