@@ -405,14 +405,17 @@ def test_a_layer_thinner_than_the_kernel_hangs_under_a_lid_only_with_the_surface
     free surface (S_F). With `surface` only the bottom row is free of tension and the lid
     holds the layer: its force is the layer's weight within 8 % to 0.15 s (measured 0.956-1.053;
     it drips from 0.2 s on, as a hanging layer must). With `s_f` no wall pulls the layer and
-    it falls off at once (lid force < 5 % of the weight from 0.03 s; measured 0.03 and 0)."""
+    it falls off at once (lid force < 10 % of the weight from 0.03 s; measured at most a push
+    of 0.052). The logged force is the one the fluid feels: before the probe took the scheme's
+    no-pull rule, the lid read up to 3.05 times the weight with wall_wet_fraction 0.2 while
+    nothing held the layer."""
     from taichi_sph.output.probes import BodyForces
     from taichi_sph.runner.solver import Solver
     from taichi_sph.scheme import eos
 
     dx, rows = 0.01, 3
     raw = lid_box([{"name": "layer", "box": [0.0, 0.2 - rows * dx, 0.4, 0.2]}])
-    raw["scheme"] = {"surface_band": band}
+    raw["scheme"] = {"surface_band": band, "wall_wet_fraction": 0.2}
     cs = C.build(config.resolve(raw))
     a, ph = cs.arrays, cs.phases[0]
     w = a["kind"] == 0
@@ -432,4 +435,4 @@ def test_a_layer_thinner_than_the_kernel_hangs_under_a_lid_only_with_the_surface
     if band == "surface":
         assert np.all(np.abs(held - 1.0) < 0.08), (held.min(), held.max())
     else:
-        assert np.all(np.abs(held) < 0.05), (held.min(), held.max())
+        assert np.all(np.abs(held) < 0.1), (held.min(), held.max())

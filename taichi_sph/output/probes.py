@@ -24,6 +24,7 @@ import numpy as np
 import taichi as ti
 
 from taichi_sph.scheme import kernel as K
+from taichi_sph.scheme.equations import in_surface_band, walls_do_not_pull
 from taichi_sph.scheme.neighbours import CellGrid
 from taichi_sph.scheme.particles import (
     AIR,
@@ -286,7 +287,8 @@ class BodyForces(ProbeFamily):
       equation. It differs from F only where TIC's difference form acts: for fluid in tension
       away from the free surface the fluid feels (p_j - p_i), not (p_i + p_j).
     Both use the scheme's mirror rule (a ghost mirrors fluid behind its plane) and take
-    max(p, 0) of both pressures in an isolated particle's pairs."""
+    max(p, 0) of both pressures where the scheme does: an isolated particle's pairs, and the wall
+    pairs of water in the free-surface band and of fluid that got into a wall (numerics §8)."""
 
     name = "forces"
     schedule = "probe"
@@ -304,13 +306,19 @@ class BodyForces(ProbeFamily):
         self.FluidState = ti.types.struct(
             v_i=particles.real, p_i=particles.real, phase=ti.i32, no_pull=ti.i32, difference=ti.i32
         )
-        self.SurfaceScan = ti.types.struct(phase=ti.i32, in_sf=ti.i32, interface=ti.i32)
+        self.SurfaceScan = ti.types.struct(
+            phase=ti.i32, in_sf=ti.i32, interface=ti.i32, in_wall=ti.i32
+        )
 
     @ti.func
     def surface_pair(self, j, r_ji, d2, acc: ti.template()):
-        """S_F as the right-hand side defines it: i or a same-phase neighbour on the surface; and
-        whether another phase is in the support (the interface: the sum form, numerics §13)."""
+        """S_F as the right-hand side defines it: i or a same-phase neighbour on the surface;
+        whether another phase is in the support (the interface: the sum form, numerics §13); and
+        whether i got into a wall (a near ghost's plane is behind it, numerics §8)."""
         kind = self.ps.pair_kind(acc.phase, j)
+        if self.ps.kind[j] == WALL and self.ps.behind(j, r_ji):
+            if d2 < (1.5 * self.prm.dx[None]) ** 2:
+                acc.in_wall = 1
         if kind == SAME_PHASE and self.ps.fs[j] == 1:
             acc.in_sf = 1
         if kind == OTHER_PHASE:
@@ -344,15 +352,16 @@ class BodyForces(ProbeFamily):
         for i in range(self.ps.n[None]):
             if self.ps.kind[i] == FLUID:
                 p_i, fs_i = self.ps.p[i], self.ps.fs[i]
-                scan = self.SurfaceScan(phase=self.ps.phase[i], in_sf=fs_i, interface=0)
-                if fs_i == 0:
-                    self.grid.around(i, 4.0 * h * h, self.surface_pair, scan)
+                scan = self.SurfaceScan(phase=self.ps.phase[i], in_sf=fs_i, interface=0, in_wall=0)
+                self.grid.around(i, 4.0 * h * h, self.surface_pair, scan)
                 isolated = self.ps.n_fluid_nb[i] < self.prm.isolated_count[None]
+                near_surface = in_surface_band(self.prm.band_sf[None], fs_i, scan.in_sf)
+                no_pull = isolated or walls_do_not_pull(near_surface, scan.phase, scan.in_wall)
                 acc = self.FluidState(
                     v_i=self.ps.mass[i] / self.ps.rho[i],
                     p_i=p_i,
                     phase=self.ps.phase[i],
-                    no_pull=ti.cast(isolated, ti.i32),
+                    no_pull=ti.cast(no_pull, ti.i32),
                     difference=ti.cast(
                         self.prm.tic[None] == 1
                         and p_i < 0.0

@@ -49,6 +49,20 @@ def tic_pressure_gradient(p_i, sum_pj_gw, sum_gw, use_difference):
 
 
 @ti.func
+def in_surface_band(band_sf, fs_i, in_sf):
+    """Whether the free-surface rules act on i (numerics §8, scheme.surface_band): i in S_F
+    (band_sf = 1, s_f) or i on the free surface (band_sf = 0, surface)."""
+    return ti.select(band_sf == 1, in_sf, fs_i)
+
+
+@ti.func
+def walls_do_not_pull(near_surface, phase, in_wall):
+    """numerics §8: no wall pulls water in the free-surface band, nor fluid that got into a wall
+    (within 1.5 dx behind a ghost's plane): their wall pairs take max(p, 0) of both pressures."""
+    return (near_surface == 1 and phase == WATER) or in_wall == 1
+
+
+@ti.func
 def interface_pressure(p_i, rho_i, p_j, rho_j):
     """p_ij = (rho_j p_i + rho_i p_j) / (rho_i + rho_j), the density-weighted pair pressure of
     Hu & Adams (2006) for a pair of different phases (numerics §13): it is the light phase's
@@ -281,9 +295,7 @@ class DeltaPlusScheme:
                 # (numerics §13)
                 use_difference = tic == 1 and p_i < 0.0 and acc.in_sf == 0 and acc.interface == 0
                 grad_p = tic_pressure_gradient(p_i, acc.sum_pgw, acc.sum_gw, use_difference)
-                # the band the free-surface rules act on: S_F or the surface (scheme.surface_band)
-                by_sf = self.prm.band_sf[None] == 1
-                near_surface = ti.select(by_sf, acc.in_sf, self.ps.fs[i])
+                near_surface = in_surface_band(self.prm.band_sf[None], self.ps.fs[i], acc.in_sf)
                 # max(p, 0) pairs (numerics §8): nothing pulls a stray particle, and no wall
                 # pulls water at the free surface or water that got into it
                 if acc.isolated == 1:
@@ -292,7 +304,7 @@ class DeltaPlusScheme:
                     # pairs with isolated neighbours, as theirs (scheme.isolated_pairs: both)
                     if self.prm.lone_pairs[None] == 1 and not use_difference:
                         grad_p -= acc.lone_pgw + ti.min(p_i, 0.0) * acc.lone_gw
-                    if (near_surface == 1 and ph == WATER) or acc.in_wall == 1:
+                    if walls_do_not_pull(near_surface, ph, acc.in_wall):
                         grad_p -= acc.wall_tension + ti.min(p_i, 0.0) * acc.wall_dir
                 accel = g - grad_p / rho_i + alpha_i * h * c0 * rho0 / rho_i * acc.visc
                 # with isolated_pairs: both, a droplet holds no tension next to air either (§8),
