@@ -27,11 +27,8 @@ def test_wall_pressure_follows_the_free_streamline_solution(jet):
     assert jet["max_abs_error"] < 0.05, jet
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="F_x -3.6 % of rho U^2 b (-5.2 % while the spreading sheet's surface held tension, "
-    "-0.5 % while walls still pulled it; numerics §8, docs/validation.md)",
-)
 def test_wall_force_is_the_momentum_flux(jet):
-    """F_x = rho U^2 b within 3 %."""
+    """F_x = rho U^2 b within 3 % (measured -0.8 %; -3.6 % while the force probe counted the
+    wall pulls that the no-pull rule of numerics §8 takes from the sheet's S_F water, -5.2 %
+    while the sheet's surface held tension)."""
     assert abs(jet["fx_rel_error"]) < 0.03, jet
