@@ -323,7 +323,9 @@ SCHEMA = Section({
                              max=1.0),
         "wall_wet_fraction": Key(0.5, "-", "a ghost whose fluid fills less than this fraction of"
                                  " the half of its support that the walls leave open stands at a"
-                                 " free surface: its pressure is not negative (numerics §8)",
+                                 " free surface: its pressure is not negative (numerics §8;"
+                                 " at 0.2 the main job's thinning water under the deck held"
+                                 " -78 kPa, docs/validation.md)",
                                  min=0.0, max=1.0),
         "isolated_fraction": Key(0.25, "-", "a particle with fewer fluid neighbours than this"
                                  " fraction of a full support's is isolated (a stray droplet):"
