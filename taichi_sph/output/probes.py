@@ -24,7 +24,7 @@ import numpy as np
 import taichi as ti
 
 from taichi_sph.scheme import kernel as K
-from taichi_sph.scheme.equations import in_surface_band, walls_do_not_pull
+from taichi_sph.scheme.equations import got_into_wall, in_surface_band, walls_do_not_pull
 from taichi_sph.scheme.neighbours import CellGrid
 from taichi_sph.scheme.particles import (
     AIR,
@@ -317,7 +317,7 @@ class BodyForces(ProbeFamily):
         whether i got into a wall (a near ghost's plane is behind it, numerics §8)."""
         kind = self.ps.pair_kind(acc.phase, j)
         if self.ps.kind[j] == WALL and self.ps.behind(j, r_ji):
-            if d2 < (1.5 * self.prm.dx[None]) ** 2:
+            if got_into_wall(d2, self.prm.dx[None]):
                 acc.in_wall = 1
         if kind == SAME_PHASE and self.ps.fs[j] == 1:
             acc.in_sf = 1

@@ -56,6 +56,13 @@ def in_surface_band(band_sf, fs_i, in_sf):
 
 
 @ti.func
+def got_into_wall(d2, dx):
+    """Whether a ghost whose plane is behind i, d2 = |r_ij|^2 away, is a near one (i got into
+    that wall, numerics §8) and not a thin body's far face: within 1.5 dx."""
+    return d2 < (1.5 * dx) ** 2
+
+
+@ti.func
 def walls_do_not_pull(near_surface, phase, in_wall):
     """numerics §8: no wall pulls water in the free-surface band, nor fluid that got into a wall
     (within 1.5 dx behind a ghost's plane): their wall pairs take max(p, 0) of both pressures."""
@@ -223,7 +230,7 @@ class DeltaPlusScheme:
             if self.ps.behind(j, r_ji):
                 # the ghost's state is for the other side: it mirrors i (numerics §8)
                 p_j, rho_j = acc.p_i, acc.rho_i
-                if d < 1.5 * self.prm.dx[None]:  # a near ghost, not a thin body's far face
+                if got_into_wall(d2, self.prm.dx[None]):
                     acc.in_wall = 1
         if kind != GHOST and self.ps.n_fluid_nb[j] < self.prm.isolated_count[None]:
             # j is isolated: the pair may take max(p, 0) on i's side too (numerics §8)
