@@ -80,7 +80,8 @@ def _film_tip(row) -> bool:
     strict=True,
     reason="160 mm over t sqrt(g/H) 2.7-3.0, the run-up film's tip: -0.18 vs 0.10 rho g H at "
     "H/dx = 40 (-0.81 while the film's surface held tension, 0.07 while walls still pulled "
-    "water at the free surface; numerics §8)",
+    "water at the free surface; numerics §8). At H/dx = 80 it is 0.095, as before the rules "
+    "(0.094): the film is then thicker than the free-surface band (docs/validation.md)",
 )
 def test_wall_pressure_under_the_run_up_film_tip(run):
     (row,) = [r for r in dambreak_wall_profile(run) if _film_tip(r)]
@@ -114,7 +115,8 @@ def test_p2_peak(metrics):
 @pytest.mark.xfail(
     strict=True,
     reason="P1 first-impact plateau 0.35 vs 0.67 at H/dx = 40 (0.14 while the film's surface held "
-    "tension, 0.42 while walls still pulled the run-up film; numerics §8; docs/validation.md)",
+    "tension, 0.42 while walls still pulled the run-up film; numerics §8; docs/validation.md). "
+    "At H/dx = 80 it is 0.483, before the rules 0.477: converged, and low with or without them",
 )
 def test_first_impact_plateau(metrics):
     assert abs(metrics["plateau_sim"] - metrics["plateau_exp"]) < 0.08, metrics
