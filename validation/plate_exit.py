@@ -21,7 +21,9 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from taichi_sph.flume.motion import Sine
 from taichi_sph.output.rundir import read_csv
+from taichi_sph.setup.config import load_case
 
 RHO, G = 1000.0, 9.81
 
@@ -66,10 +68,10 @@ class LinearPlateExit:
     def plate_force(self, psi_cells, accel):
         """F_y of -rho psi over the plate, psi extrapolated from the top cells to the face."""
         face = psi_cells[self.top[self.plate]] + 0.5 * self.dx * accel
-        return -RHO * face.sum() * self.dx, face
+        return -RHO * face.sum() * self.dx
 
     def run(self, motion, t_end, dt):
-        """Times, F_y and the plate face's p(x) history for a motion t -> (d, V, a)."""
+        """Times and the plate's F_y for a vertical motion t -> (d, V, a)."""
         nf = int(self.free.sum())
         phi_s, eta = np.zeros(nf), np.zeros(nf)
 
@@ -78,16 +80,14 @@ class LinearPlateExit:
             _, phi_y = self.solve(phi_s, v)
             return -G * eta, phi_y
 
-        times, forces, faces = [], [], []
+        times, forces = [], []
         t = 0.0
         while t <= t_end + 1e-12:
             d, _, a = motion(t)
             psi, _ = self.solve(-G * eta, a)
-            f, face = self.plate_force(psi, a)
-            n_plate = int(self.plate.sum())
             times.append(t)
-            forces.append(f - RHO * G * d * n_plate * self.dx)
-            faces.append(-RHO * face - RHO * G * d)
+            # the plate stands at y = d: hydrostatics adds -rho g d over its width
+            forces.append(self.plate_force(psi, a) - RHO * G * d * self.plate.sum() * self.dx)
             k1 = rate(t, phi_s, eta)
             k2 = rate(t + dt / 2, phi_s + dt / 2 * k1[0], eta + dt / 2 * k1[1])
             k3 = rate(t + dt / 2, phi_s + dt / 2 * k2[0], eta + dt / 2 * k2[1])
@@ -95,36 +95,46 @@ class LinearPlateExit:
             phi_s = phi_s + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
             eta = eta + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
             t += dt
-        return np.array(times), np.array(forces), np.array(faces)
+        return np.array(times), np.array(forces)
 
 
-def sine_motion(amplitude, period, phase):
-    """d = A (sin(w t + phi) - sin phi), the config's `sine` motion without a ramp."""
-    w = 2 * math.pi / period
+def vertical(motion):
+    """t -> (d, V, a) of a wall motion's vertical component (taichi_sph.flume.motion)."""
 
-    def motion(t):
-        return (
-            amplitude * (math.sin(w * t + phase) - math.sin(phase)),
-            amplitude * w * math.cos(w * t + phase),
-            -amplitude * w * w * math.sin(w * t + phase),
-        )
+    def state(t):
+        d, v, a = motion.state(t)
+        return d[1], v[1], a[1]
 
-    return motion
+    return state
 
 
-CASE = dict(
-    width=1.6, depth=0.4, x0=0.6, x1=1.0, amplitude=0.081057, period=0.8, phase=-math.pi / 2
-)
+CONFIG = Path(__file__).resolve().parents[1] / "configs" / "plate_exit.yaml"
 
 
-def reference(cell=0.005, t_end=0.12, dt=5e-4, case=CASE):
+def case_geometry(path: Path = CONFIG) -> dict:
+    """Tank width, water depth, the plate's span and its motion, from the case file."""
+    cfg = load_case(path)
+    tank = next(w for w in cfg["walls"] if w["type"] == "tank")["box"]
+    plate = next(w for w in cfg["walls"] if w["name"] == "plate")
+    water = cfg["fluid"][0]["box"]
+    m = plate["motion"]
+    return dict(
+        width=tank[2] - tank[0],
+        depth=water[3] - water[1],
+        x0=plate["box"][0] - tank[0],
+        x1=plate["box"][2] - tank[0],
+        motion=vertical(Sine(m["amplitude"], m["period"], m["phase"])),
+    )
+
+
+def reference(cell=0.005, t_end=0.12, dt=5e-4):
     """The linear reference for configs/plate_exit.yaml: times and F_y [N/m], Richardson-
     extrapolated from cells of `cell` and `cell` / 2 (the scheme converges at first order: the
     plate's edges are square-root singular; added mass 1.071 and 1.061 rho pi a^2 / 2 there)."""
-    motion = sine_motion(case["amplitude"], case["period"], case["phase"])
+    case = case_geometry()
     runs = [
         LinearPlateExit(case["width"], case["depth"], case["x0"], case["x1"], c).run(
-            motion, t_end, dt
+            case["motion"], t_end, dt
         )
         for c in (cell, cell / 2)
     ]
@@ -175,9 +185,10 @@ def main(argv=None) -> int:
     if a.write_reference:
         write_reference()
     ref = read_csv(DATA)
-    half = (CASE["x1"] - CASE["x0"]) / 2
+    case = case_geometry()
+    half, accel0 = (case["x1"] - case["x0"]) / 2, case["motion"](0.0)[2]
     print(
-        f"reference: F_y(0) = {ref['Fy'][0]:.1f} N/m: added mass {-ref['Fy'][0] / 5.0:.2f} kg/m"
+        f"reference: F_y(0) = {ref['Fy'][0]:.1f} N/m: added mass {-ref['Fy'][0] / accel0:.2f} kg/m"
         f" (deep, wide water: rho pi a^2 / 2 = {RHO * math.pi * half**2 / 2:.2f})"
     )
     for run in a.runs:
