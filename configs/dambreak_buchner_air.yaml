@@ -3,9 +3,9 @@
 # experiment's P1 and P2 with the air the water displaces and traps; compared side by side with
 # the single-phase run (python -m validation.dambreak_air_report). The air sets dt (c_g-w =
 # 604 m/s here): about 12 times the single-phase steps, with 4 times the particles.
-# Status (docs/validation.md, "Water and air"): at H/dx = 40 the first impact is met (P1
-# arrival and plateau nearer the experiment than single phase), then the run stops at
-# t sqrt(g/H) = 3.0 (a water particle thrown out from the run-up).
+# Status (docs/validation.md, "Water and air"): at H/dx = 40 the run goes through the impact to
+# t sqrt(g/H) = 7 with the single phase's P1 and P2 means, but P1 reads -80 kPa raw at first
+# contact (validation/results/dambreak_air_40.md).
 extends: dambreak_buchner.yaml
 case:
   name: dambreak_buchner_air
