@@ -25,14 +25,14 @@ from taichi_sph.flume.motion import Sine
 from taichi_sph.output.rundir import read_csv
 from taichi_sph.setup.config import load_case
 
-RHO, G = 1000.0, 9.81
-
 
 class LinearPlateExit:
     """Linear potential flow under a plate lying on the surface of a tank of width `width` and
-    depth `depth`, the plate over [x0, x1], moving vertically with d(t), V(t), a(t)."""
+    depth `depth`, the plate over [x0, x1], moving vertically with d(t), V(t), a(t); water of
+    density rho under gravity g [m/s^2, > 0]."""
 
-    def __init__(self, width, depth, x0, x1, cell):
+    def __init__(self, width, depth, x0, x1, cell, rho, g):
+        self.rho, self.g = rho, g
         self.nx, self.ny = round(width / cell), round(depth / cell)
         self.dx = width / self.nx
         xc = (np.arange(self.nx) + 0.5) * self.dx
@@ -68,7 +68,7 @@ class LinearPlateExit:
     def plate_force(self, psi_cells, accel):
         """F_y of -rho psi over the plate, psi extrapolated from the top cells to the face."""
         face = psi_cells[self.top[self.plate]] + 0.5 * self.dx * accel
-        return -RHO * face.sum() * self.dx
+        return -self.rho * face.sum() * self.dx
 
     def run(self, motion, t_end, dt):
         """Times and the plate's F_y for a vertical motion t -> (d, V, a)."""
@@ -78,16 +78,17 @@ class LinearPlateExit:
         def rate(t, phi_s, eta):
             _, v, _ = motion(t)
             _, phi_y = self.solve(phi_s, v)
-            return -G * eta, phi_y
+            return -self.g * eta, phi_y
 
         times, forces = [], []
         t = 0.0
         while t <= t_end + 1e-12:
             d, _, a = motion(t)
-            psi, _ = self.solve(-G * eta, a)
+            psi, _ = self.solve(-self.g * eta, a)
             times.append(t)
             # the plate stands at y = d: hydrostatics adds -rho g d over its width
-            forces.append(self.plate_force(psi, a) - RHO * G * d * self.plate.sum() * self.dx)
+            hydrostatic = self.rho * self.g * d * self.plate.sum() * self.dx
+            forces.append(self.plate_force(psi, a) - hydrostatic)
             k1 = rate(t, phi_s, eta)
             k2 = rate(t + dt / 2, phi_s + dt / 2 * k1[0], eta + dt / 2 * k1[1])
             k3 = rate(t + dt / 2, phi_s + dt / 2 * k2[0], eta + dt / 2 * k2[1])
@@ -112,7 +113,8 @@ CONFIG = Path(__file__).resolve().parents[1] / "configs" / "plate_exit.yaml"
 
 
 def case_geometry(path: Path = CONFIG) -> dict:
-    """Tank width, water depth, the plate's span and its motion, from the case file."""
+    """Tank width, water depth, the plate's span and its motion, the water's density and
+    gravity, from the case file."""
     cfg = load_case(path)
     tank = next(w for w in cfg["walls"] if w["type"] == "tank")["box"]
     plate = next(w for w in cfg["walls"] if w["name"] == "plate")
@@ -124,6 +126,8 @@ def case_geometry(path: Path = CONFIG) -> dict:
         x0=plate["box"][0] - tank[0],
         x1=plate["box"][2] - tank[0],
         motion=vertical(Sine(m["amplitude"], m["period"], m["phase"])),
+        rho=cfg["physics"]["water"]["rho0"],
+        g=-cfg["physics"]["gravity"][1],
     )
 
 
@@ -133,9 +137,9 @@ def reference(cell=0.005, t_end=0.12, dt=5e-4):
     plate's edges are square-root singular; added mass 1.071 and 1.061 rho pi a^2 / 2 there)."""
     case = case_geometry()
     runs = [
-        LinearPlateExit(case["width"], case["depth"], case["x0"], case["x1"], c).run(
-            case["motion"], t_end, dt
-        )
+        LinearPlateExit(
+            case["width"], case["depth"], case["x0"], case["x1"], c, case["rho"], case["g"]
+        ).run(case["motion"], t_end, dt)
         for c in (cell, cell / 2)
     ]
     return runs[1][0], 2.0 * runs[1][1] - runs[0][1]
@@ -189,7 +193,7 @@ def main(argv=None) -> int:
     half, accel0 = (case["x1"] - case["x0"]) / 2, case["motion"](0.0)[2]
     print(
         f"reference: F_y(0) = {ref['Fy'][0]:.1f} N/m: added mass {-ref['Fy'][0] / accel0:.2f} kg/m"
-        f" (deep, wide water: rho pi a^2 / 2 = {RHO * math.pi * half**2 / 2:.2f})"
+        f" (deep, wide water: rho pi a^2 / 2 = {case['rho'] * math.pi * half**2 / 2:.2f})"
     )
     for run in a.runs:
         cells = "; ".join(
