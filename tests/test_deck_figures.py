@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from taichi_sph.output.rundir import moving_average
 from taichi_sph.tools.deck_figures import analyse
 
 
@@ -102,3 +103,18 @@ def test_ringing_compares_runs_probed_at_different_rates_in_one_band(tmp_path):
         rms.append(ringing_at(run, 0.5, coarse))
     assert abs(rms[0] - rms[1]) < 0.05 * rms[1], rms
     assert 55.0 < rms[1] < 80.0, rms
+
+
+def test_burst_free_max_keeps_the_slam_and_drops_a_two_millisecond_burst():
+    """validation.main_job_report.burst_free_max: a 400 N/m plateau of 0.2 s carrying one
+    2 ms burst of 4 kN/m, probed every 1 ms. The issue's 20 ms mean reads the burst (~800 N/m);
+    the burst-free maximum reads the plateau within 1 %, and a burst-free signal is unchanged."""
+    from validation.main_job_report import burst_free_max
+
+    t = np.round(np.arange(0.0, 1.0, 0.001), 6)
+    smooth = np.where((t > 0.4) & (t < 0.6), 400.0, 0.0)
+    burst = smooth + np.where((t >= 0.5) & (t < 0.502), 4000.0, 0.0)
+    plain = moving_average(t, burst, 0.02).max()
+    assert plain > 700.0, plain
+    assert abs(burst_free_max(t, burst, (0.3, 0.7)) - 400.0) < 4.0
+    assert abs(burst_free_max(t, smooth, (0.3, 0.7)) - 400.0) < 4.0

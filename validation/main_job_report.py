@@ -3,14 +3,19 @@
 python -m validation.main_job_report RUN [--out DIR] [--compare OTHER_RUN ...] [--impact-load N]
 
 Writes DIR/figures.json (taichi_sph.tools.deck_figures.analyse of every run, plus the check
-below) and DIR/loads.png (F_x, F_y and the four deck sensors against time, 20 ms moving
-average, every run overlaid). The check (issue 24, "isolated particles never make loads"):
+below), DIR/loads.png (F_x, F_y and the four deck sensors against time, 20 ms moving average,
+every run overlaid) and DIR/slam_raw.png (FP1 and F_x unfiltered from 0.1 s before to 0.3 s
+after the first run's slam: the bursts that decide a slam's maxima). The check (issue 24,
+"isolated particles never make loads"):
 the largest |value| of each sensor and force over the slam (impact to impact + 0.5 s) against
 that after it (from impact + 0.5 s to the end), and over the issue's impact stage
 (18.3-19.5 s) against after 19.5 s; raw and filtered, with the fastest water and air particle
 in each. With --compare, FP1's ringing (RMS above 50 Hz over 0.1 s after contact) is also given
 with every run's FP1 taken at the probe times of the run probed most coarsely, so that runs
-probed at different rates compare in the same band.
+probed at different rates compare in the same band. Beside the issue's maxima (20 ms means),
+each run's F_x, F_y and FP1 over the slam with bursts shorter than BURST_S / 2 removed first (a
+running median over BURST_S): the slam's smooth load, which repeats where single bursts of the
+air's noise do not (docs/validation.md, "The deck with air at H/Δx = 50").
 """
 
 import argparse
@@ -29,6 +34,8 @@ from taichi_sph.tools.deck_figures import (
 )
 
 SLAM_S = 0.5  # s after the impact that count as the slam
+BURST_S = 0.009  # s: a running median over it removes bursts under half of it
+RAW_WINDOW = (-0.1, 0.3)  # s about the slam shown unfiltered in slam_raw.png
 # issue 24's own windows for the main job: the impact stage, then the late stage after it
 IMPACT_STAGE, LATE_FROM = (18.3, 19.5), 19.5
 
@@ -57,6 +64,31 @@ def late_loads(run: Path, slam: tuple[float, float], after: float, tag: str) -> 
                 round(float(np.nanmax(d[col][late])), 2) if late.any() else 0.0,
             ]
     return out
+
+
+def burst_free_max(t: np.ndarray, x: np.ndarray, window: tuple[float, float]) -> float:
+    """max over `window` of x's FILTER_S moving average after a running median over BURST_S
+    (an odd number of probe samples, at least 3): bursts shorter than BURST_S / 2 are gone."""
+    from scipy.signal import medfilt
+
+    n = max(3, int(round(BURST_S / np.median(np.diff(t)))) | 1)
+    sel = (t >= window[0]) & (t <= window[1])
+    return float(moving_average(t, medfilt(np.nan_to_num(x), n), FILTER_S)[sel].max())
+
+
+def burst_free_loads(run: Path, slam: tuple[float, float]) -> dict:
+    """F_x, F_y and FP1 maxima over `slam` without bursts (burst_free_max)."""
+    f, p = read_csv(run / "probes/forces.csv"), read_csv(run / "probes/pressure.csv")
+    return {
+        f"{name} max, bursts < {1e3 * BURST_S / 2:.2g} ms removed [{unit}]": burst_free_max(
+            t["time"], t[col], slam
+        )
+        for name, unit, t, col in (
+            ("Fx", "N/m", f, "platform_Fx"),
+            ("Fy", "N/m", f, "platform_Fy"),
+            ("FP1", "Pa", p, "FP1"),
+        )
+    }
 
 
 def phase_mixing(run: Path) -> dict:
@@ -110,6 +142,24 @@ def ringing_at(run: Path, t_imp: float, times: np.ndarray) -> float:
     return impact_figures(q, t_imp).get(RINGING, float("nan"))
 
 
+def slam_raw_plot(runs: list[Path], figures: dict, path: Path, plt) -> None:
+    """FP1 and F_x unfiltered over RAW_WINDOW about the first run's slam, every run overlaid."""
+    t_imp = figures[str(runs[0])]["impact [s]"]
+    fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    for run in runs:
+        p, f = read_csv(run / "probes/pressure.csv"), read_csv(run / "probes/forces.csv")
+        axes[0].plot(p["time"], p["FP1"], lw=0.6, label=run.name)
+        axes[1].plot(f["time"], f["platform_Fx"], lw=0.6, label=run.name)
+    for ax, label in zip(axes, ("FP1 raw [Pa]", "F_x raw [N/m]")):
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    axes[-1].set_xlabel("t [s]")
+    axes[0].set_xlim(t_imp + RAW_WINDOW[0], t_imp + RAW_WINDOW[1])
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("run", type=Path)
@@ -131,6 +181,7 @@ def main(argv=None) -> int:
         f = analyse(run, impact_load=a.impact_load)
         t_imp = f["impact [s]"]
         f.update(late_loads(run, (t_imp, t_imp + SLAM_S), t_imp + SLAM_S, "slam / after"))
+        f.update(burst_free_loads(run, (t_imp - 0.1, t_imp + SLAM_S)))
         f.update(late_loads(run, IMPACT_STAGE, LATE_FROM, "18.3-19.5 s / after 19.5 s"))
         f.update(phase_mixing(run))
         figures[str(run)] = f
@@ -152,6 +203,7 @@ def main(argv=None) -> int:
     axes[0].set_xlim(18.0, t_end)
     fig.tight_layout()
     fig.savefig(a.out / "loads.png", dpi=110)
+    slam_raw_plot([Path(r) for r in figures], figures, a.out / "slam_raw.png", plt)
     if a.compare:  # every run at the probe times of the one probed most coarsely
         coarse = max(figures, key=lambda r: figures[r]["probe interval at the slam [s]"])
         times = read_csv(Path(coarse) / "probes/pressure.csv")["time"]
