@@ -68,7 +68,9 @@ def late_loads(run: Path, slam: tuple[float, float], after: float, tag: str) -> 
 
 def burst_free_max(t: np.ndarray, x: np.ndarray, window: tuple[float, float]) -> float:
     """max over `window` of x's FILTER_S moving average after a running median over BURST_S
-    (an odd number of probe samples, at least 3): bursts shorter than BURST_S / 2 are gone."""
+    (an odd number of probe samples, at least 3): bursts shorter than BURST_S / 2 are gone.
+    Probed more coarsely than BURST_S / 3, the 3-sample median removes single-sample bursts;
+    the figure's key keeps BURST_S / 2 so that runs' tables line up."""
     from scipy.signal import medfilt
 
     n = max(3, int(round(BURST_S / np.median(np.diff(t)))) | 1)
