@@ -1,12 +1,13 @@
 """Trace a sensor burst through a run's snapshots: the hottest water particle in the sensor's
 support at one instant, followed by id, beside the fastest air particle near the deck's front.
 
-python -m validation.burst_trace RUN --at T [--point X Y] [--deck X0 Y0 X1 Y1] [--from T0]
+python -m validation.burst_trace RUN --at T [--sensor NAME] [--from T0]
 
 RUN should carry snapshots at the probe rate (a --branch-from with output.snapshot_interval
 0.001 over a few ms). Prints a markdown table: per snapshot, the water particle's position,
 pressure and density, and the fastest air particle within 0.05 m of the deck's front face (its
-position, velocity, pressure, and whether it is inside the deck's box).
+position, velocity, pressure, and whether it is inside the deck's box). The sensor's face and
+the deck (the wall with `force: true`) come from the run's own case (run.json).
 """
 
 import argparse
@@ -22,18 +23,14 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("run", type=Path)
     ap.add_argument("--at", type=float, required=True, help="s: the burst's snapshot")
-    ap.add_argument("--point", type=float, nargs=2, default=(12.757, 0.7735), help="m: FP1")
-    ap.add_argument(
-        "--deck",
-        type=float,
-        nargs=4,
-        default=(12.757, 0.7485, 13.257, 0.8685),
-        help="m: the deck's box (h065's platform)",
-    )
+    ap.add_argument("--sensor", default="FP1", help="a pressure probe of the run's case")
     ap.add_argument("--from", dest="t0", type=float, default=None, help="s: first snapshot")
     a = ap.parse_args(argv)
     rd = RunDir(a.run)
-    h = rd.info["h"]
+    h, cfg = rd.info["h"], rd.info["config"]
+    sensor = next(q for q in cfg["probes"]["pressure"] if q["name"] == a.sensor)
+    point = np.mean(sensor["segment"], axis=0) if sensor["segment"] else sensor["position"]
+    deck = next(w["box"] for w in cfg["walls"] if w.get("force"))
     snaps = list(rd.snapshots())
 
     def load(path):
@@ -43,7 +40,7 @@ def main(argv=None) -> int:
     t_at, path = min(snaps, key=lambda s: abs(s[0] - a.at))
     x, pd = load(path)
     water = (np.asarray(pd["kind"]) == 0) & (np.asarray(pd["phase"]) == 0)
-    near = water & (np.linalg.norm(x - np.asarray(a.point), axis=1) < 2 * h)
+    near = water & (np.linalg.norm(x - np.asarray(point), axis=1) < 2 * h)
     hot = int(pd["id"][np.argmax(np.where(near, pd["pressure"], -np.inf))])
     print(f"hot water particle: id {hot}, the largest pressure in the support at {t_at:.4f} s\n")
     print(
@@ -58,7 +55,7 @@ def main(argv=None) -> int:
         x, pd = load(path)
         k = np.nonzero(pd["id"] == hot)[0][0]
         air = (np.asarray(pd["kind"]) == 0) & (np.asarray(pd["phase"]) == 1)
-        air &= np.abs(x[:, 0] - a.deck[0]) < 0.05
+        air &= np.abs(x[:, 0] - deck[0]) < 0.05
         row = (
             f"| {t:.4f} | {x[k, 0]:.4f}, {x[k, 1]:.4f} | {pd['pressure'][k]:.0f} "
             f"| {pd['density'][k]:.2f} |"
@@ -67,7 +64,7 @@ def main(argv=None) -> int:
             j = np.nonzero(air)[0]
             j = j[np.argmax(np.linalg.norm(pd["velocity"][j, :2], axis=1))]
             u = pd["velocity"][j]
-            x0, y0, x1, y1 = a.deck
+            x0, y0, x1, y1 = deck
             inside = x0 < x[j, 0] < x1 and y0 < x[j, 1] < y1
             row += (
                 f" {x[j, 0]:.4f}, {x[j, 1]:.4f} | {u[0]:.1f}, {u[1]:.1f} "

@@ -78,9 +78,9 @@ def burst_free_max(t: np.ndarray, x: np.ndarray, window: tuple[float, float]) ->
     return float(moving_average(t, medfilt(np.nan_to_num(x), n), FILTER_S)[sel].max())
 
 
-def burst_free_loads(run: Path, slam: tuple[float, float]) -> dict:
-    """F_x, F_y and FP1 maxima over `slam` without bursts (burst_free_max)."""
-    f, p = read_csv(run / "probes/forces.csv"), read_csv(run / "probes/pressure.csv")
+def burst_free_loads(f: dict, p: dict, slam: tuple[float, float]) -> dict:
+    """F_x, F_y and FP1 maxima over `slam` without bursts (burst_free_max), from a run's
+    forces and pressure tables."""
     return {
         f"{name} max, bursts < {1e3 * BURST_S / 2:.2g} ms removed [{unit}]": burst_free_max(
             t["time"], t[col], slam
@@ -144,24 +144,6 @@ def ringing_at(run: Path, t_imp: float, times: np.ndarray) -> float:
     return impact_figures(q, t_imp).get(RINGING, float("nan"))
 
 
-def slam_raw_plot(runs: list[Path], figures: dict, path: Path, plt) -> None:
-    """FP1 and F_x unfiltered over RAW_WINDOW about the first run's slam, every run overlaid."""
-    t_imp = figures[str(runs[0])]["impact [s]"]
-    fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
-    for run in runs:
-        p, f = read_csv(run / "probes/pressure.csv"), read_csv(run / "probes/forces.csv")
-        axes[0].plot(p["time"], p["FP1"], lw=0.6, label=run.name)
-        axes[1].plot(f["time"], f["platform_Fx"], lw=0.6, label=run.name)
-    for ax, label in zip(axes, ("FP1 raw [Pa]", "F_x raw [N/m]")):
-        ax.set_ylabel(label)
-        ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8)
-    axes[-1].set_xlabel("t [s]")
-    axes[0].set_xlim(t_imp + RAW_WINDOW[0], t_imp + RAW_WINDOW[1])
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-
-
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("run", type=Path)
@@ -179,16 +161,19 @@ def main(argv=None) -> int:
     a.out.mkdir(parents=True, exist_ok=True)
     figures = {}
     fig, axes = plt.subplots(6, 1, figsize=(9, 14), sharex=True)
+    raw_fig, raw_axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)  # slam_raw.png
     for run in [a.run, *a.compare]:
+        forces = read_csv(run / "probes/forces.csv")
+        press = read_csv(run / "probes/pressure.csv")
         f = analyse(run, impact_load=a.impact_load)
         t_imp = f["impact [s]"]
         f.update(late_loads(run, (t_imp, t_imp + SLAM_S), t_imp + SLAM_S, "slam / after"))
-        f.update(burst_free_loads(run, (t_imp - 0.1, t_imp + SLAM_S)))
+        f.update(burst_free_loads(forces, press, (t_imp - 0.1, t_imp + SLAM_S)))
         f.update(late_loads(run, IMPACT_STAGE, LATE_FROM, "18.3-19.5 s / after 19.5 s"))
         f.update(phase_mixing(run))
         figures[str(run)] = f
-        forces = read_csv(run / "probes/forces.csv")
-        press = read_csv(run / "probes/pressure.csv")
+        raw_axes[0].plot(press["time"], press["FP1"], lw=0.6, label=run.name)
+        raw_axes[1].plot(forces["time"], forces["platform_Fx"], lw=0.6, label=run.name)
         for ax, (t, col) in zip(
             axes,
             [(forces, "platform_Fx"), (forces, "platform_Fy")]
@@ -205,7 +190,15 @@ def main(argv=None) -> int:
     axes[0].set_xlim(18.0, t_end)
     fig.tight_layout()
     fig.savefig(a.out / "loads.png", dpi=110)
-    slam_raw_plot([Path(r) for r in figures], figures, a.out / "slam_raw.png", plt)
+    for ax, label in zip(raw_axes, ("FP1 raw [Pa]", "F_x raw [N/m]")):
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    raw_axes[0].legend(fontsize=8)
+    raw_axes[-1].set_xlabel("t [s]")
+    t_imp = figures[str(a.run)]["impact [s]"]
+    raw_axes[0].set_xlim(t_imp + RAW_WINDOW[0], t_imp + RAW_WINDOW[1])
+    raw_fig.tight_layout()
+    raw_fig.savefig(a.out / "slam_raw.png", dpi=110)
     if a.compare:  # every run at the probe times of the one probed most coarsely
         coarse = max(figures, key=lambda r: figures[r]["probe interval at the slam [s]"])
         times = read_csv(Path(coarse) / "probes/pressure.csv")["time"]
