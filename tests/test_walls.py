@@ -396,6 +396,100 @@ def test_water_that_got_into_a_deck_is_put_back_on_its_face(taichi_backend, cros
         assert s.returned >= 3
 
 
+def air_beside_a_deck(crossing="return"):
+    """Air filling a tank round a deck (dx = 0.01 m, no gravity; the deck's front face is
+    x = 0.3, its lower front corner (0.3, 0.3)), and a little water on the floor."""
+    raw = {
+        "case": {"name": "air_at_deck", "end_time": 1.0, "reference_depth": 0.1},
+        "resolution": {"h_over_dx": 10},
+        "physics": {"gravity": [0.0, 0.0], "u_ref": 1.0},
+        "fluid": [
+            {"name": "water", "box": [0.0, 0.0, 0.8, 0.1]},
+            {"name": "air", "box": [0.0, 0.1, 0.8, 0.6], "phase": "air"},
+        ],
+        "walls": [
+            {"name": "tank", "type": "tank", "box": [0.0, 0.0, 0.8, 0.6]},
+            {"name": "deck", "type": "rectangle", "box": [0.3, 0.3, 0.5, 0.4]},
+        ],
+        "scheme": {"wall_crossing": crossing},
+    }
+    return C.build(config.resolve(raw))
+
+
+def place_air(cs, points, vel):
+    """Move the air particles nearest to `points` there, with velocity `vel`."""
+    a = cs.arrays
+    air = list(np.nonzero((a["kind"] == 0) & (a["phase"] == 1))[0])
+    pick = []
+    for p in points:
+        pick.append(air.pop(int(np.argmin(np.linalg.norm(a["pos"][air] - p, axis=1)))))
+    a["pos"][pick] = points
+    a["vel"][pick] = vel
+    return a["pid"][pick]
+
+
+@pytest.mark.parametrize("crossing", ["keep", "return"])
+def test_air_that_got_into_a_deck_face_is_put_back_on_it(taichi_backend, crossing):
+    """numerics §8: air between the face and the first ghost row. Three air particles 0.2, 0.3
+    and 0.45 dx inside a deck's front face, running down it at 30 m/s and into it at 0.3 m/s:
+    what the slam at H/dx = 50 showed just before FP1's 7.4 kPa burst (an air particle 0.2-0.45
+    dx inside the face at 24-37 m/s, docs/validation.md). The air's gauge pressure is about 0,
+    so the ghosts do not push it out: with `keep` the two deeper ones are still inside after 10
+    steps (measured 0.43 and 0.47 dx). With
+    `return` (the default) they are on the face after every step, moving out of it or along
+    it. Before, `return` took only fluid deeper than dx/2, and these stayed inside."""
+    from taichi_sph.runner.solver import Solver
+
+    dx = 0.01
+    cs = air_beside_a_deck(crossing)
+    pts = np.array([[0.3 + f * dx, 0.36 + 0.01 * k] for k, f in enumerate((0.2, 0.3, 0.45))])
+    pid = place_air(cs, pts, [0.3, -30.0])
+    s = Solver(cs)
+    for step in range(10):
+        s.step()
+        st = s.state(("pos", "vel", "pid"))
+        mine = np.isin(st["pid"], pid)
+        depth = (st["pos"][mine, 0] - 0.3) / dx
+        if crossing == "keep":
+            continue
+        assert depth.max() <= 1e-9, (step, depth)
+        if step == 0:
+            assert s.returned >= 3
+            assert st["vel"][mine, 0].max() <= 1e-9, st["vel"][mine]
+    if crossing == "keep":
+        assert np.sort(depth)[-2] > 0.3, depth  # the mechanism: still inside the face
+
+
+def test_air_outside_a_convex_corner_is_never_moved_by_the_return(taichi_backend):
+    """numerics §8: at a convex corner the nearest ghost's normal is the corner's mean direction
+    and its plane cuts the fluid beside both faces. Air at rest beside the deck's front face
+    within dx of its lower corner, and below the bottom face beside the corner, is outside the
+    deck and is not moved: air is returned there only from behind the corner ghost's own
+    plane (with the face rule, the plane test would pull 0.05 dx x 0.9 dx back by 0.36 dx)."""
+    from taichi_sph.runner.solver import Solver
+
+    dx = 0.01
+    cs = air_beside_a_deck()
+    pts = np.array(
+        [
+            [0.3 - 0.05 * dx, 0.3 + 0.9 * dx],
+            [0.3 - 0.1 * dx, 0.3 + 0.6 * dx],
+            [0.3 + 0.9 * dx, 0.3 - 0.05 * dx],
+        ]
+    )
+    pid = place_air(cs, pts, [0.0, 0.0])
+    corner = cs.arrays["wall_corner"] == 1
+    near = np.linalg.norm(cs.arrays["pos"][corner] - [0.3 + dx / 2, 0.3 + dx / 2], axis=1)
+    assert near.min() < 1e-9  # the deck's lower front ghost is a corner ghost
+    s = Solver(cs)
+    s.step()
+    st = s.state(("pos", "pid"))
+    order = [int(np.nonzero(st["pid"] == k)[0][0]) for k in pid]
+    moved = np.linalg.norm(st["pos"][order] - pts, axis=1)
+    assert s.returned == 0
+    assert moved.max() < 0.02 * dx, moved / dx
+
+
 @pytest.mark.parametrize("band", ["s_f", "surface"])
 def test_a_layer_thinner_than_the_kernel_hangs_under_a_lid_only_with_the_surface_band(
     taichi_backend, band

@@ -128,9 +128,12 @@ class GhostBoundary:
 
     @ti.kernel
     def return_crossed_fluid(self) -> ti.i32:
-        """Fluid more than dx/2 behind its nearest ghost's face (behind that ghost's row, where
-        the ghosts mirror it and no pressure pushes it out) is put back on the face and loses
-        its velocity into the wall, relative to the wall (numerics §8). Returns the count."""
+        """Water more than dx/2 behind its nearest ghost's face (behind that ghost's row, where
+        the ghosts mirror it and no pressure pushes it out), and air behind the face at all
+        (its gauge pressure is near 0, so the ghosts barely push it), is put back on the face
+        and loses its velocity into the wall, relative to the wall (numerics §8). At a convex
+        corner ghost the plane is not a face: air is returned only from behind the ghost's
+        own plane there. Returns the count."""
         half = 0.5 * self.prm.dx[None]
         count = 0
         for i in range(self.ps.n[None]):
@@ -139,7 +142,10 @@ class GhostBoundary:
                 n_w = self.ps.wall_normal[j]
                 # signed distance from the face, > 0 on the fluid side
                 s = self.ps.separation(i, j).dot(n_w) - self.ps.wall_depth[j]
-                if s < -half and n_w.norm_sqr() > 0.0:
+                margin = half
+                if self.ps.phase[i] != WATER:
+                    margin = self.ps.wall_depth[j] if self.ps.wall_corner[j] == 1 else 0.0
+                if s < -margin and n_w.norm_sqr() > 0.0:
                     self.ps.pos[i] -= ti.cast(s * n_w, self.ps.pos_real)
                     u_n = (self.ps.vel[i] - self.ps.vel[j]).dot(self.ps.wall_normal[j])
                     if u_n < 0.0:

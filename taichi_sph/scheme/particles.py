@@ -45,10 +45,11 @@ PERSISTENT = (
     "pid",
     "wall_normal",
     "wall_depth",
+    "wall_corner",
 )
 # a ghost's face (setup.walls); a store loaded without it extrapolates from every side and
 # never treats a ghost as dry
-WALL_GEOMETRY = ("wall_normal", "wall_depth")
+WALL_GEOMETRY = ("wall_normal", "wall_depth", "wall_corner")
 POSITIONS = ("f64", "cell", "f32")  # runtime.positions (numerics §7)
 
 
@@ -97,6 +98,7 @@ class Particles:
         self.pid = ti.field(ti.i32, cap)  # original index, stable across reordering
         self.wall_normal = vec.field(shape=cap)  # ghost: unit vector toward its face's fluid side
         self.wall_depth = ti.field(real, cap)  # ghost: distance to that face [m]
+        self.wall_corner = ti.field(ti.i32, cap)  # ghost: 1 where that point is a convex corner
         # derived each stage
         self.p = ti.field(real, cap)  # fluid: its pressure; ghost: the water state (numerics §8)
         self.p_air = ti.field(real, cap)  # ghost: the air state, from the air only

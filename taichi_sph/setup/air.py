@@ -97,6 +97,7 @@ def seed(region: AirRegion, state: dict, case, t: float, through_walls) -> tuple
         "pid": int(state["pid"].max()) + 1 + np.arange(n, dtype=np.int32),
         "wall_normal": np.zeros((n, dim)),
         "wall_depth": np.zeros(n),
+        "wall_corner": np.zeros(n, np.int32),
     }
     out = {}
     for k, v in state.items():

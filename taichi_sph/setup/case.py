@@ -301,7 +301,7 @@ def _fluid_block(
 
 def _particle_arrays(cfg, dx, dim, phases, g_abs, walls) -> dict:
     """Host arrays of every particle, fluid first, then ghosts (the persistent fields)."""
-    ghosts, bodies, normals, depths, solids = walls
+    ghosts, bodies, normals, depths, corners, solids = walls
     blocks = [
         _fluid_block(f, blk, dx, dim, phases, g_abs, ghosts, solids)
         for f, blk in enumerate(cfg["fluid"])
@@ -321,6 +321,7 @@ def _particle_arrays(cfg, dx, dim, phases, g_abs, walls) -> dict:
         "body": np.concatenate([np.full(nf, -1), bodies]).astype(np.int32),
         "wall_normal": np.concatenate([np.zeros((nf, dim)), normals]),
         "wall_depth": np.concatenate([np.zeros(nf), depths]),
+        "wall_corner": np.concatenate([np.zeros(nf, np.int32), corners]).astype(np.int32),
     }
     arrays["pos_init"] = arrays["pos"].copy()
     arrays["pid"] = np.arange(nf + ng, dtype=np.int32)

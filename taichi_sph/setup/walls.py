@@ -3,7 +3,9 @@
 Each wall gives lattice layers of ghosts behind its faces. Every ghost also carries the face it
 stands for:
 - `wall_normal`: the unit vector from the ghost to the nearest open point of its body's faces,
-  and `wall_depth`, the distance to that point (fluid that crosses the face is returned to it).
+  and `wall_depth`, the distance to that point (fluid that crosses the face is returned to it);
+  `wall_corner` = 1 where that point is shared by faces of different directions (a convex edge
+  or corner: its normal is their mean, and its plane is not the body's face).
   Its pressure is extrapolated only from fluid on that side (numerics §8), so a plate thinner
   than the kernel support keeps different pressures on its two faces.
   The same half of its support, filled with fluid or walls, tells a wetted face (which may
@@ -162,7 +164,8 @@ class Faces:
 def _nearest_open(x, b: int, claim: list, faces: dict, fixed, eps: float, spacing: float):
     """For each point of wall b: the nearest open point over the faces of the walls in `claim`
     (a face foot when it is open, else the nearest open face sample), as a unit normal (ties, a
-    corner, give the mean direction), its distance and the wall it belongs to. Open: not within
+    corner, give the mean direction), its distance, the wall it belongs to and whether it is
+    such a corner. Open: not within
     eps of the solid of another wall that stays where it is against this one: a fixed wall's
     face is buried by fixed walls only (a piston moves off the floor it stood on at set-up), a
     moving wall's by every wall (the piston's foot slides on the floor)."""
@@ -207,13 +210,16 @@ def _nearest_open(x, b: int, claim: list, faces: dict, fixed, eps: float, spacin
     flat = np.linalg.norm(tie, axis=1) < 0.5
     tie[flat] = best_v[flat] / np.maximum(best_d[flat], 1e-300)[:, None]
     normal = tie / np.maximum(np.linalg.norm(tie, axis=1), 1e-300)[:, None]
-    return normal, best_d, best_b
+    own = best_v / np.maximum(best_d, 1e-300)[:, None]
+    corner = np.isfinite(best_d) & (np.einsum("ij,ij->i", normal, own) < 1.0 - 1e-6)
+    return normal, best_d, best_b, corner.astype(np.int32)
 
 
 def build_ghosts(cfg: dict, dx: float, dim: int, fixed: list[bool]):
-    """Ghosts of every wall of the config: positions, body index, wall_normal, wall_depth and
-    the solid boxes (no fluid is placed inside them). `fixed[b]`: wall b never moves."""
-    pts, body, normal, depth, faces = [], [], [], [], {}
+    """Ghosts of every wall of the config: positions, body index, wall_normal, wall_depth,
+    wall_corner and the solid boxes (no fluid is placed inside them). `fixed[b]`: wall b never
+    moves."""
+    pts, body, normal, depth, corner, faces = [], [], [], [], [], {}
     for b, w in enumerate(cfg["walls"]):
         if w["type"] == "polyline":
             p, n, d = polyline_ghosts(w["points"], w["side"], w["layers"], dx)
@@ -228,6 +234,7 @@ def build_ghosts(cfg: dict, dx: float, dim: int, fixed: list[bool]):
         pts.append(p)
         normal.append(n)
         depth.append(d)
+        corner.append(np.zeros(len(p), np.int32))  # polyline corners are arcs: planes hold
         body.append(np.full(len(p), b))
     eps, spacing = 0.25 * dx, 0.25 * dx if dim == 2 else 0.5 * dx
     for b in faces:
@@ -238,12 +245,15 @@ def build_ghosts(cfg: dict, dx: float, dim: int, fixed: list[bool]):
                 keep = ~np.any([f.filled(pts[b], dx) for f in earlier], axis=0)
                 pts[b], body[b] = pts[b][keep], body[b][keep]
             claim = [c for c in faces if fixed[c]]
-        normal[b], depth[b], body[b] = _nearest_open(pts[b], b, claim, faces, fixed, eps, spacing)
+        normal[b], depth[b], body[b], corner[b] = _nearest_open(
+            pts[b], b, claim, faces, fixed, eps, spacing
+        )
     if not pts:
-        return np.zeros((0, dim)), np.zeros(0, int), np.zeros((0, dim)), np.zeros(0), []
+        empty = np.zeros((0, dim)), np.zeros(0, int), np.zeros((0, dim)), np.zeros(0)
+        return *empty, np.zeros(0, np.int32), []
     ghosts, bodies = np.concatenate(pts), np.concatenate(body)
     normals, depths = np.concatenate(normal), np.concatenate(depth)
     # a ghost with no open face (buried in a junction) reads inf: it returns nothing
     depths[~np.isfinite(depths)] = 0.0
     solids = [split_box(w["box"], dim) for w in cfg["walls"] if w["type"] == "rectangle"]
-    return ghosts, bodies, normals, depths, solids
+    return ghosts, bodies, normals, depths, np.concatenate(corner), solids
