@@ -159,12 +159,13 @@ def main(argv=None) -> int:
     import matplotlib.pyplot as plt
 
     a.out.mkdir(parents=True, exist_ok=True)
-    figures = {}
+    figures, t_end = {}, 0.0
     fig, axes = plt.subplots(6, 1, figsize=(9, 14), sharex=True)
     raw_fig, raw_axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)  # slam_raw.png
     for run in [a.run, *a.compare]:
         forces = read_csv(run / "probes/forces.csv")
         press = read_csv(run / "probes/pressure.csv")
+        t_end = max(t_end, float(forces["time"][-1]))
         f = analyse(run, impact_load=a.impact_load)
         t_imp = f["impact [s]"]
         f.update(late_loads(run, (t_imp, t_imp + SLAM_S), t_imp + SLAM_S, "slam / after"))
@@ -186,7 +187,6 @@ def main(argv=None) -> int:
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
     axes[-1].set_xlabel("t [s]")
-    t_end = max(float(read_csv(Path(r) / "probes/forces.csv")["time"][-1]) for r in figures)
     axes[0].set_xlim(18.0, t_end)
     fig.tight_layout()
     fig.savefig(a.out / "loads.png", dpi=110)

@@ -321,7 +321,7 @@ def _particle_arrays(cfg, dx, dim, phases, g_abs, walls) -> dict:
         "body": np.concatenate([np.full(nf, -1), bodies]).astype(np.int32),
         "wall_normal": np.concatenate([np.zeros((nf, dim)), normals]),
         "wall_depth": np.concatenate([np.zeros(nf), depths]),
-        "wall_corner": np.concatenate([np.zeros(nf, np.int32), corners]).astype(np.int32),
+        "wall_corner": np.concatenate([np.zeros(nf, np.int32), corners]),
     }
     arrays["pos_init"] = arrays["pos"].copy()
     arrays["pid"] = np.arange(nf + ng, dtype=np.int32)
