@@ -7,7 +7,9 @@ RUN should carry snapshots at the probe rate (a --branch-from with output.snapsh
 0.001 over a few ms). Prints a markdown table: per snapshot, the water particle's position,
 pressure and density, and the fastest air particle within 0.05 m of the deck's front face (its
 position, velocity, pressure, and whether it is inside the deck's box). The sensor's face and
-the deck (the wall with `force: true`) come from the run's own case (run.json).
+the deck (the wall with `force: true`) come from the run's own case (run.json). Before the
+table, the support's census at T: water and air counts and pressures, and the water particle
+with the lowest pressure with its offset from the face, density and neighbours by kind.
 """
 
 import argparse
@@ -17,6 +19,31 @@ import meshio
 import numpy as np
 
 from taichi_sph.output.rundir import RunDir
+
+
+def census(x, pd, point, h, dx, t) -> None:
+    """Print what a sensor reads at one snapshot: its kernel support (2h) by phase, and the
+    water particle in it under the most tension with that particle's own neighbours."""
+    kind, phase, p = (np.asarray(pd[k]) for k in ("kind", "phase", "pressure"))
+    support = np.linalg.norm(x - np.asarray(point), axis=1) < 2 * h
+    water, air = support & (kind == 0) & (phase == 0), support & (kind == 0) & (phase == 1)
+    print(
+        f"support at {t:.4f} s: {water.sum()} water at {p[water].min():.0f} to "
+        f"{p[water].max():.0f} Pa (mean {p[water].mean():.0f}), {air.sum()} air "
+        f"(mean {p[air].mean() if air.any() else float('nan'):.0f} Pa)"
+    )
+    i = np.nonzero(water)[0][np.argmin(p[water])]
+    own = np.linalg.norm(x - x[i], axis=1) < 2 * h
+    ghosts = own & (kind == 1)
+    nearest_ghost = np.nonzero(ghosts)[0][np.argmin(np.linalg.norm(x[ghosts] - x[i], axis=1))]
+    off = (x[i] - np.asarray(point)) / dx
+    print(
+        f"lowest water: id {int(pd['id'][i])}, {off[0]:+.2f}, {off[1]:+.2f} dx from the "
+        f"sensor, p {p[i]:.0f} Pa, rho {pd['density'][i]:.2f}, v {pd['velocity'][i][1]:.2f} "
+        f"m/s; within 2h: {(own & (kind == 0) & (phase == 0)).sum()} water, "
+        f"{(own & (kind == 0) & (phase == 1)).sum()} air, {ghosts.sum()} ghosts "
+        f"(nearest ghost's water p {p[nearest_ghost]:.0f} Pa)\n"
+    )
 
 
 def main(argv=None) -> int:
@@ -41,6 +68,7 @@ def main(argv=None) -> int:
     x, pd = load(path)
     water = (np.asarray(pd["kind"]) == 0) & (np.asarray(pd["phase"]) == 0)
     near = water & (np.linalg.norm(x - np.asarray(point), axis=1) < 2 * h)
+    census(x, pd, point, h, rd.dx(), t_at)
     hot = int(pd["id"][np.argmax(np.where(near, pd["pressure"], -np.inf))])
     print(f"hot water particle: id {hot}, the largest pressure in the support at {t_at:.4f} s\n")
     print(
