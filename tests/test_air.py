@@ -508,12 +508,16 @@ def test_the_acoustic_interface_term_conserves_momentum_pair_by_pair(taichi_back
     assert np.abs(momentum(a1, 1) - momentum(a0, 1)).max() > 1e-3 * np.abs(momentum(b1, 1)).max()
 
 
-def test_stray_air_holds_no_tension_while_a_pocket_of_air_keeps_its_own(taichi_backend):
+@pytest.mark.parametrize("stray_y", [0.05, 0.0], ids=["free", "on_the_floor"])
+def test_stray_air_holds_no_tension_while_a_pocket_of_air_keeps_its_own(taichi_backend, stray_y):
     """numerics §8 and §13, isolated_pairs: both (auto with air). Air expanded 6 % (about
     -8 kPa): four particles on their own (isolated: 3 air neighbours) are back at p >= 0 after
     one step, while a 10 x 10 pocket of the same air keeps its expansion in its interior.
     Before, the four kept their -8.8 kPa: stray air that a deck sensor read after the water had
-    left (the main job with the acoustic term, docs/validation.md)."""
+    left (the main job with the acoustic term, docs/validation.md). On the floor, the four
+    once kept it too: the floor's ghosts take their air state from the four, so they read
+    the same tension and the face counted as holding them (the main job's FP1, FP2 and BP1 at
+    -6.5, -9.5 and -5.5 kPa at 19.455 s, with only such air at the deck's front corner)."""
     from taichi_sph.runner.solver import Solver
     from taichi_sph.setup import case as C
 
@@ -525,7 +529,8 @@ def test_stray_air_holds_no_tension_while_a_pocket_of_air_keeps_its_own(taichi_b
         "fluid": [
             {"name": "water", "box": [0.05, 0.05, 0.15, 0.15]},
             {"name": "pocket", "box": [0.3, 0.2, 0.4, 0.3], "phase": "air"},
-            {"name": "stray", "box": [0.5, 0.05, 0.5 + 2 * dx, 0.05 + 2 * dx], "phase": "air"},
+            {"name": "stray", "box": [0.5, stray_y, 0.5 + 2 * dx, stray_y + 2 * dx]}
+            | {"phase": "air"},
         ],
         "walls": [{"name": "tank", "type": "tank", "box": [0.0, 0.0, 0.6, 0.5]}],
         "scheme": {"tic": False},

@@ -27,11 +27,18 @@ def census(x, pd, point, h, dx, t) -> None:
     kind, phase, p = (np.asarray(pd[k]) for k in ("kind", "phase", "pressure"))
     support = np.linalg.norm(x - np.asarray(point), axis=1) < 2 * h
     water, air = support & (kind == 0) & (phase == 0), support & (kind == 0) & (phase == 1)
-    print(
-        f"support at {t:.4f} s: {water.sum()} water at {p[water].min():.0f} to "
-        f"{p[water].max():.0f} Pa (mean {p[water].mean():.0f}), {air.sum()} air "
-        f"(mean {p[air].mean() if air.any() else float('nan'):.0f} Pa)"
-    )
+
+    def span(sel):
+        if not sel.any():
+            return f"{sel.sum()}"
+        return (
+            f"{sel.sum()} at {p[sel].min():.0f} to {p[sel].max():.0f} Pa (mean {p[sel].mean():.0f})"
+        )
+
+    print(f"support at {t:.4f} s: water {span(water)}, air {span(air)}")
+    if not water.any():
+        print()
+        return
     i = np.nonzero(water)[0][np.argmin(p[water])]
     own = np.linalg.norm(x - x[i], axis=1) < 2 * h
     ghosts = own & (kind == 1)

@@ -330,8 +330,14 @@ class DeltaPlusScheme:
                         grad_p -= acc.wall_tension + ti.min(p_i, 0.0) * acc.wall_dir
                 accel = g - grad_p / rho_i + alpha_i * h * c0 * rho0 / rho_i * acc.visc
                 # with isolated_pairs: both, a droplet holds no tension next to air either (§8),
-                # nor does stray air left behind by the water (§13)
-                lone = self.prm.lone_pairs[None] == 1 and acc.isolated == 1 and acc.held == 0
+                # nor does stray air left behind by the water (§13), whatever face it is on:
+                # with no water beside it, a face's air state is its own tension mirrored
+                stray_air = ph != WATER and acc.interface == 0
+                lone = (
+                    self.prm.lone_pairs[None] == 1
+                    and acc.isolated == 1
+                    and (acc.held == 0 or stray_air)
+                )
                 at_surface = ph == WATER and (
                     self.ps.fs[i] == 1 or (near_surface == 1 and acc.held == 0)
                 )
