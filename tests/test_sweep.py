@@ -272,3 +272,62 @@ def test_the_solver_never_imports_dask():
         "sys.exit(1 if bad else 0)"
     )
     assert subprocess.run([sys.executable, "-c", code], cwd=ROOT).returncode == 0
+
+
+def _timed_run(task: dict, *needed: dict) -> dict:
+    """A stand-in for execute.run_one: sleeps for its case.end_time in seconds."""
+    seconds = float(next(kv for kv in task["set"] if kv.startswith("case.end_time=")).split("=")[1])
+    t0 = time.monotonic()
+    time.sleep(seconds)
+    _TIMES[task["name"]] = (t0, time.monotonic(), seconds)
+    return {"name": task["name"], "dir": task["dir"], "status": "done", "wall_s": seconds}
+
+
+_TIMES: dict = {}
+
+
+class _CountingClient:
+    """A Dask client that records how many of its futures were unfinished at each submit."""
+
+    def __init__(self, client):
+        self.client, self.futures, self.in_flight = client, [], []
+
+    def submit(self, *args, **kwargs):
+        self.in_flight.append(sum(not f.done() for f in self.futures) + 1)
+        self.futures.append(self.client.submit(*args, **kwargs))
+        return self.futures[-1]
+
+    def __getattr__(self, name):
+        return getattr(self.client, name)
+
+
+def test_runs_wait_for_a_free_worker_so_none_queues_behind_a_long_one(tmp_path, monkeypatch):
+    """Two workers, four runs (two short, then two long): a run is handed to Dask only when a
+    worker thread is free, so the long two run side by side. Before, all four were handed over
+    at once, and Dask, which cannot know a run's length and does not move a queued run, put
+    both long runs of the tic_phase sweep (H/dx = 25) on one worker while the other stood idle
+    for 25 minutes."""
+    from distributed import Client, LocalCluster
+
+    from taichi_sph.sweep import driver
+    from taichi_sph.sweep.plan import plan
+
+    doc = {
+        "sweep": "queue",
+        "runs": {"case": str(HYDRO), "grid": {"case.end_time": [0.2, 0.21, 1.5, 1.51]}},
+    }
+    sweep = spec.load(write_sweep(tmp_path / "q.yaml", doc))
+    (tmp_path / "out").mkdir()
+    steps = plan(sweep, tmp_path / "out")
+    monkeypatch.setattr(driver, "run_one", _timed_run)
+    _TIMES.clear()
+    cluster = LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
+    )
+    with cluster, Client(cluster) as client:
+        counting = _CountingClient(client)
+        entries = driver.run(sweep, steps, tmp_path / "out", counting)
+    assert all(e["status"] == "done" for e in entries.values())
+    assert max(counting.in_flight) <= 2, counting.in_flight  # never more than the threads
+    (a0, a1), (b0, b1) = [(a, b) for a, b, s in _TIMES.values() if s > 1.0]
+    assert min(a1, b1) - max(a0, b0) > 1.0, _TIMES  # the long two ran side by side

@@ -1,7 +1,9 @@
-"""The sweep as a Dask graph: one future per run, each submitted with the futures of the runs it
-starts from, so a precursor's dependants start as soon as it is done and independent runs fill
-every worker. The manifest is rewritten as each run finishes; a progress line says how many are
-done, running and failed, and when the rest should be.
+"""The sweep on Dask: one future per run, each submitted once the runs it starts from are over
+and a worker thread is free, so a precursor's dependants start as soon as it is done and
+independent runs fill every worker. (Handed all at once, Dask may queue two long runs on one
+worker while another stands idle: it cannot know how long a run takes, and does not move it.)
+The manifest is rewritten as each run finishes; a progress line says how many are done,
+running and failed, and when the rest should be.
 """
 
 from __future__ import annotations
@@ -90,6 +92,7 @@ def run(
 
     entries = {n: manifest.entry(sweep, n, s.dir) for n, s in steps.items()}
     values, futures = {}, {}  # name -> result (not run now) / future
+    todo = []  # to run, in the sweep's order (each after the runs it needs)
     for name, step in steps.items():
         base = {"name": name, "dir": str(step.dir)}
         if step.action == SKIP:  # done before: its earlier record (worker, wall time) stays
@@ -99,22 +102,41 @@ def run(
         elif step.action in (KEEP_FAILED, CONFLICT):
             values[name] = base | {"status": "failed", "reason": step.why}
         else:
-            needs = [futures.get(n, values.get(n)) for n in step.run.needs]
-            key = f"{name}@{uuid.uuid4().hex[:8]}"
-            futures[name] = client.submit(
-                run_one, task(step, out, threads, arch), *needs, key=key, pure=False
-            )
-            entries[name]["status"] = "submitted"
+            todo.append(name)
     for name, v in values.items():
         entries[name].update(v)
+    keys, pending = {}, set()
+
+    def submit_ready() -> None:
+        """Submit runs whose needs are over while a worker thread is free."""
+        while todo and len(pending) < _threads(client):
+            over = [
+                n
+                for n in todo
+                if all(
+                    m in values or (m in futures and futures[m].done()) for m in steps[n].run.needs
+                )
+            ]
+            if not over:
+                return
+            name = over[0]
+            todo.remove(name)
+            needs = [futures.get(n, values.get(n)) for n in steps[name].run.needs]
+            key = f"{name}@{uuid.uuid4().hex[:8]}"
+            futures[name] = client.submit(
+                run_one, task(steps[name], out, threads, arch), *needs, key=key, pure=False
+            )
+            keys[key] = name
+            pending.add(futures[name])
+            entries[name]["status"] = "submitted"
+
+    submit_ready()
     dash = _dashboard(client)
     slots = max(1, len(client.scheduler_info().get("workers", {})))
     manifest.write(out, sweep, entries, workers=slots, dashboard=dash)
     if dash:
         print(f"sweep {sweep.name}: Dask dashboard at {dash}", file=sys.stderr)
     progress = Progress(sweep.name, len(steps), slots)
-    keys = {f.key: n for n, f in futures.items()}
-    pending = set(futures.values())
     while True:
         done = sum(e["status"] == "done" for e in entries.values())
         failed = sum(e["status"] in ("failed", "not run", "interrupted") for e in entries.values())
@@ -123,9 +145,10 @@ def run(
         if not pending:
             break
         try:
-            finished, pending = wait(pending, timeout=5.0, return_when="FIRST_COMPLETED")
+            finished, left = wait(pending, timeout=5.0, return_when="FIRST_COMPLETED")
         except TimeoutError:  # none finished in 5 s: refresh the progress line
             continue
+        pending.intersection_update(left)
         for fut in finished:
             name = keys[fut.key]
             try:
@@ -139,7 +162,17 @@ def run(
             manifest.write(out, sweep, entries, workers=slots, dashboard=dash)
             if result.get("status") != "done":
                 print(f"  {name}: {result['status']}: {result.get('reason', '')}", file=sys.stderr)
+        submit_ready()
     return entries
+
+
+def _threads(client) -> int:
+    """Worker threads the scheduler has now (a cluster may grow or shrink during a sweep)."""
+    try:
+        workers = client.scheduler_info()["workers"].values()
+    except Exception:  # noqa: BLE001 - a lost scheduler shows in the futures, not here
+        return 1
+    return max(1, sum(w.get("nthreads", 1) for w in workers))
 
 
 def _processing(client, keys: dict) -> dict:
