@@ -529,8 +529,11 @@ def test_stray_air_holds_no_tension_while_a_pocket_of_air_keeps_its_own(taichi_b
         "fluid": [
             {"name": "water", "box": [0.05, 0.05, 0.15, 0.15]},
             {"name": "pocket", "box": [0.3, 0.2, 0.4, 0.3], "phase": "air"},
-            {"name": "stray", "box": [0.5, stray_y, 0.5 + 2 * dx, stray_y + 2 * dx]}
-            | {"phase": "air"},
+            {
+                "name": "stray",
+                "box": [0.5, stray_y, 0.5 + 2 * dx, stray_y + 2 * dx],
+                "phase": "air",
+            },
         ],
         "walls": [{"name": "tank", "type": "tank", "box": [0.0, 0.0, 0.6, 0.5]}],
         "scheme": {"tic": False},

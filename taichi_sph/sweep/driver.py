@@ -110,16 +110,9 @@ def run(
     def submit_ready() -> None:
         """Submit runs whose needs are over while a worker thread is free."""
         while todo and len(pending) < _threads(client):
-            over = [
-                n
-                for n in todo
-                if all(
-                    m in values or (m in futures and futures[m].done()) for m in steps[n].run.needs
-                )
-            ]
-            if not over:
+            name = next((n for n in todo if _over(steps[n].run.needs, values, futures)), None)
+            if name is None:
                 return
-            name = over[0]
             todo.remove(name)
             needs = [futures.get(n, values.get(n)) for n in steps[name].run.needs]
             key = f"{name}@{uuid.uuid4().hex[:8]}"
@@ -132,7 +125,7 @@ def run(
 
     submit_ready()
     dash = _dashboard(client)
-    slots = max(1, len(client.scheduler_info().get("workers", {})))
+    slots = _threads(client)
     manifest.write(out, sweep, entries, workers=slots, dashboard=dash)
     if dash:
         print(f"sweep {sweep.name}: Dask dashboard at {dash}", file=sys.stderr)
@@ -164,6 +157,11 @@ def run(
                 print(f"  {name}: {result['status']}: {result.get('reason', '')}", file=sys.stderr)
         submit_ready()
     return entries
+
+
+def _over(needs: list[str], values: dict, futures: dict) -> bool:
+    """Whether every run in `needs` is over: done before, or its future finished."""
+    return all(n in values or (n in futures and futures[n].done()) for n in needs)
 
 
 def _threads(client) -> int:
