@@ -155,6 +155,54 @@ def test_a_sweep_on_a_local_cluster_skips_and_resumes_on_a_second_pass(tmp_path,
     capsys.readouterr()
 
 
+def test_a_sigterm_to_the_sweep_alone_stops_its_runs_at_a_checkpoint(tmp_path):
+    """`kill PID` reaches the sweep but not its runs (they are not in a terminal's process group
+    here): the sweep passes the signal on, each run checkpoints and exits, none is left running,
+    and the same command would resume them. Before, the sweep died and its run ran on."""
+    doc = {
+        "sweep": "long",
+        "set": {"resolution.h_over_dx": 8, "output.snapshot_interval": 0.0},
+        "runs": {
+            "case": str(HYDRO),
+            "set": {"case.end_time": 100.0, "output.checkpoint_interval": 50.0},
+            "grid": {"scheme.tic": [True]},
+        },
+    }
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "taichi_sph.sweep", str(write_sweep(tmp_path / "l.yaml", doc))]
+    sweep = subprocess.Popen(
+        cmd + ["--out", str(out), "--workers", "1"],
+        cwd=ROOT,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,  # the test's signal goes to the sweep's pid only
+    )
+    try:
+        deadline = time.monotonic() + 240
+        while not any("first step" in f.read_text() for f in out.glob("logs/*.log")):
+            assert sweep.poll() is None and time.monotonic() < deadline
+            time.sleep(0.5)
+        (run_json,) = out.glob("runs/*/run.json")
+        pid = json.loads(run_json.read_text())["lock"]["pid"]
+        sweep.send_signal(signal.SIGTERM)
+        rc, err = sweep.wait(timeout=120), sweep.stderr.read()
+    finally:
+        if sweep.poll() is None:
+            os.killpg(sweep.pid, signal.SIGKILL)
+    time.sleep(0.5)
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        pass
+    else:
+        os.kill(pid, signal.SIGKILL)
+        pytest.fail("the sweep's run went on running after the sweep stopped")
+    info = json.loads(run_json.read_text())
+    assert rc == 143 and "resumes it" in err and "Traceback" not in err
+    assert info["status"] == "interrupted" and 0 < info["summary"]["t_end"] < 100
+    assert (run_json.parent / "checkpoints" / "latest.json").exists()
+
+
 def _dask_cli(*args) -> list[str]:
     exe = shutil.which("dask", path=str(Path(sys.executable).parent)) or shutil.which("dask")
     return [exe, *args] if exe else [sys.executable, "-m", "dask", *args]

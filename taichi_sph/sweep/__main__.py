@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
 import time
 from pathlib import Path
@@ -84,6 +85,16 @@ def _client(args):
     return Client(cluster), cluster
 
 
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM to the sweep: stop as Ctrl-C does."""
+
+    signum = signal.SIGTERM
+
+
+def _raise_terminated(signum, frame):
+    raise _Terminated
+
+
 def main(argv=None) -> int:
     args = parse_args(argv)
     try:
@@ -103,20 +114,33 @@ def main(argv=None) -> int:
     except SweepError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    from . import driver, report
+    from . import driver, execute, report
 
     t0 = time.perf_counter()
     todo = sum(s.action not in (SKIP, KEEP_FAILED, CONFLICT) for s in steps.values())
     print(f"sweep {sweep.name}: {len(steps)} runs ({todo} to run) -> {out}", file=sys.stderr)
     try:
+        old_term = signal.signal(signal.SIGTERM, _raise_terminated)
+    except ValueError:  # not the main thread: leave the signals alone
+        old_term = None
+    try:
         entries = driver.run(sweep, steps, out, client, args.threads_per_run, args.arch, before)
-    except KeyboardInterrupt:  # the runs stop at a checkpoint with the same signal
+    except KeyboardInterrupt as exc:
+        signum = getattr(exc, "signum", signal.SIGINT)
+        print(f"sweep {sweep.name}: interrupted; the runs stop at a checkpoint", file=sys.stderr)
+        try:  # a signal sent to the sweep alone has not reached its runs: pass it on
+            left = execute.stop_all(signum)
+        except KeyboardInterrupt:
+            left = -1
+        still = f"; {left} runs did not stop in time" if left > 0 else ""
         print(
-            f"sweep {sweep.name}: interrupted; the same command resumes it ({out / 'sweep.json'})",
+            f"sweep {sweep.name}: the same command resumes it ({out / 'sweep.json'}){still}",
             file=sys.stderr,
         )
-        return 130
+        return 128 + signum
     finally:
+        if old_term is not None:
+            signal.signal(signal.SIGTERM, old_term)
         client.close()
         if cluster is not None:
             cluster.close()

@@ -14,8 +14,14 @@ import signal
 import socket
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
+
+# the simulations this process is running: a signal to the sweep alone reaches them through
+# stop_all (a Ctrl-C reaches them through the terminal's process group anyway)
+_live: set[subprocess.Popen] = set()
+_live_lock = threading.Lock()
 
 
 def command(task: dict, needs: dict) -> list[str]:
@@ -76,7 +82,14 @@ def run_one(task: dict, *needed: dict) -> dict:
     with open(log, "a", encoding="utf-8") as fh:
         fh.write(f"# {started} on {result['worker']}: {' '.join(cmd)}\n")
         fh.flush()
-        rc = subprocess.call(cmd, stdout=fh, stderr=subprocess.STDOUT, env=env)
+        proc = subprocess.Popen(cmd, stdout=fh, stderr=subprocess.STDOUT, env=env)
+        with _live_lock:
+            _live.add(proc)
+        try:
+            rc = proc.wait()
+        finally:
+            with _live_lock:
+                _live.discard(proc)
     result.update(
         started=started,
         wall_s=round(time.perf_counter() - t0, 2),
@@ -91,3 +104,22 @@ def run_one(task: dict, *needed: dict) -> dict:
     if rc < 0:
         why = f"killed by {signal.Signals(-rc).name}" + (f" ({why})" if why else "")
     return result | {"status": "failed", "reason": f"exit {rc}: {why}"}
+
+
+def stop_all(signum: int, timeout: float = 300.0) -> int:
+    """Send `signum` to every simulation this process runs, so each stops at its next step with
+    a checkpoint, and wait up to `timeout` s for them; the number still running after it."""
+    with _live_lock:
+        procs = list(_live)
+    for p in procs:
+        try:
+            p.send_signal(signum)
+        except ProcessLookupError:
+            pass
+    deadline = time.monotonic() + timeout
+    for p in procs:
+        try:
+            p.wait(timeout=max(0.0, deadline - time.monotonic()))
+        except subprocess.TimeoutExpired:
+            pass
+    return sum(p.poll() is None for p in procs)
