@@ -127,7 +127,12 @@ def main(argv=None) -> int:
         entries = driver.run(sweep, steps, out, client, args.threads_per_run, args.arch, before)
     except KeyboardInterrupt as exc:
         signum = getattr(exc, "signum", signal.SIGINT)
-        print(f"sweep {sweep.name}: interrupted; the runs stop at a checkpoint", file=sys.stderr)
+        where = (
+            "its runs stop at a checkpoint"
+            if cluster is not None
+            else f"its runs on the workers of {args.scheduler} go on until those workers stop"
+        )
+        print(f"sweep {sweep.name}: interrupted; {where}", file=sys.stderr)
         try:  # a signal sent to the sweep alone has not reached its runs: pass it on
             left = execute.stop_all(signum)
         except KeyboardInterrupt:
