@@ -4,8 +4,9 @@
 # the single-phase run (python -m validation.dambreak_air_report). The air sets dt (c_g-w =
 # 604 m/s here): about 12 times the single-phase steps, with 4 times the particles.
 # Status (docs/validation.md, "Water and air"): at H/dx = 40 the run goes through the impact to
-# t sqrt(g/H) = 7 with the single phase's P1 and P2 means, but P1 reads -80 kPa raw at first
-# contact (validation/results/dambreak_air_40.md).
+# t sqrt(g/H) = 7 with the single phase's P1 mean after the impact, but P1 reads -139 kPa raw at
+# first contact (-18 kPa with scheme.surface_tension: interface) and P2 a spike at 4.33
+# (validation/results/dambreak_air_40.md).
 extends: dambreak_buchner.yaml
 case:
   name: dambreak_buchner_air
