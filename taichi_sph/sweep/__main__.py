@@ -15,7 +15,7 @@ import sys
 import time
 from pathlib import Path
 
-from . import manifest
+from . import execute, manifest
 from .plan import CONFLICT, KEEP_FAILED, SKIP, plan
 from .spec import SweepError, load
 
@@ -95,6 +95,28 @@ def _raise_terminated(signum, frame):
     raise _Terminated
 
 
+def _interrupted(signum: int, name: str, out: Path, scheduler: str | None) -> int:
+    """Stop the sweep's local runs at a checkpoint (a signal sent to the sweep alone has not
+    reached them: pass it on) and say how to resume; the exit code 128 + signum."""
+    if scheduler:
+        print(
+            f"sweep {name}: interrupted; its runs on the workers of {scheduler} go on until"
+            " those workers stop",
+            file=sys.stderr,
+        )
+    else:
+        print(f"sweep {name}: interrupted; its runs stop at a checkpoint", file=sys.stderr)
+    try:
+        left = execute.stop_all(signum)
+    except KeyboardInterrupt:  # a second Ctrl-C: stop waiting
+        left = 0
+    still = f"; {left} runs did not stop in time" if left else ""
+    print(
+        f"sweep {name}: the same command resumes it ({out / 'sweep.json'}){still}", file=sys.stderr
+    )
+    return 128 + signum
+
+
 def main(argv=None) -> int:
     args = parse_args(argv)
     try:
@@ -114,7 +136,7 @@ def main(argv=None) -> int:
     except SweepError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    from . import driver, execute, report
+    from . import driver, report
 
     t0 = time.perf_counter()
     todo = sum(s.action not in (SKIP, KEEP_FAILED, CONFLICT) for s in steps.values())
@@ -126,23 +148,7 @@ def main(argv=None) -> int:
     try:
         entries = driver.run(sweep, steps, out, client, args.threads_per_run, args.arch, before)
     except KeyboardInterrupt as exc:
-        signum = getattr(exc, "signum", signal.SIGINT)
-        where = (
-            "its runs stop at a checkpoint"
-            if cluster is not None
-            else f"its runs on the workers of {args.scheduler} go on until those workers stop"
-        )
-        print(f"sweep {sweep.name}: interrupted; {where}", file=sys.stderr)
-        try:  # a signal sent to the sweep alone has not reached its runs: pass it on
-            left = execute.stop_all(signum)
-        except KeyboardInterrupt:
-            left = -1
-        still = f"; {left} runs did not stop in time" if left > 0 else ""
-        print(
-            f"sweep {sweep.name}: the same command resumes it ({out / 'sweep.json'}){still}",
-            file=sys.stderr,
-        )
-        return 128 + signum
+        return _interrupted(getattr(exc, "signum", signal.SIGINT), sweep.name, out, args.scheduler)
     finally:
         if old_term is not None:
             signal.signal(signal.SIGTERM, old_term)
